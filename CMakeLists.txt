@@ -1,0 +1,95 @@
+cmake_minimum_required(VERSION 3.16)
+
+# The version is set in one place: include/sbmpo/version.hpp.
+file(READ "${CMAKE_CURRENT_SOURCE_DIR}/include/sbmpo/version.hpp" _sbmpo_version_hpp)
+string(REGEX MATCH "SBMPO_VERSION_MAJOR ([0-9]+)" _ "${_sbmpo_version_hpp}")
+set(_major ${CMAKE_MATCH_1})
+string(REGEX MATCH "SBMPO_VERSION_MINOR ([0-9]+)" _ "${_sbmpo_version_hpp}")
+set(_minor ${CMAKE_MATCH_1})
+string(REGEX MATCH "SBMPO_VERSION_PATCH ([0-9]+)" _ "${_sbmpo_version_hpp}")
+set(_patch ${CMAKE_MATCH_1})
+
+project(sbmpo VERSION ${_major}.${_minor}.${_patch} LANGUAGES CXX)
+
+if(CMAKE_VERSION VERSION_LESS 3.21)
+  string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" PROJECT_IS_TOP_LEVEL)
+endif()
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES AND PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(CMakeDependentOption)
+option(SBMPO_BUILD_TESTS "Build the sbmpo tests" ${PROJECT_IS_TOP_LEVEL})
+option(SBMPO_BUILD_BENCHMARKS "Build the sbmpo benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(SBMPO_BUILD_EXAMPLES "Build the sbmpo examples" ${PROJECT_IS_TOP_LEVEL})
+option(SBMPO_BUILD_FCL "Build the sbmpo::fcl obstacle target (needs fcl and ccd)" ON)
+option(SBMPO_BUILD_CLI "Build the sbmpo-plan command-line tool (needs yaml-cpp and fcl)" ${PROJECT_IS_TOP_LEVEL})
+option(SBMPO_SANITIZE "Build tests with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SBMPO_NO_EXCEPTIONS "Build the core tests with -fno-exceptions" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# ---- Core: header-only, Eigen only -------------------------------------------------------------
+add_library(sbmpo INTERFACE)
+add_library(sbmpo::sbmpo ALIAS sbmpo)
+target_include_directories(sbmpo INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(sbmpo INTERFACE cxx_std_17)
+target_link_libraries(sbmpo INTERFACE Eigen3::Eigen)
+
+# ---- FCL obstacles: a separate INTERFACE target so the core stays Eigen-only ------------------
+if(SBMPO_BUILD_FCL)
+  find_package(fcl REQUIRED)
+  find_package(ccd QUIET)
+  add_library(sbmpo_fcl INTERFACE)
+  add_library(sbmpo::fcl ALIAS sbmpo_fcl)
+  set_target_properties(sbmpo_fcl PROPERTIES EXPORT_NAME fcl)
+  target_link_libraries(sbmpo_fcl INTERFACE sbmpo fcl)
+  if(TARGET ccd)
+    target_link_libraries(sbmpo_fcl INTERFACE ccd)
+  endif()
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(SBMPO_INSTALL_TARGETS sbmpo)
+if(SBMPO_BUILD_FCL)
+  list(APPEND SBMPO_INSTALL_TARGETS sbmpo_fcl)
+endif()
+install(TARGETS ${SBMPO_INSTALL_TARGETS} EXPORT sbmpoTargets)
+install(DIRECTORY include/sbmpo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT sbmpoTargets NAMESPACE sbmpo:: DESTINATION ${CMAKE_INSTALL_DATADIR}/sbmpo/cmake)
+configure_package_config_file(cmake/sbmpoConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/sbmpoConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/sbmpo/cmake)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sbmpoConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sbmpoConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/sbmpoConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/sbmpo/cmake)
+
+if(SBMPO_BUILD_CLI)
+  add_subdirectory(src)
+endif()
+
+if(SBMPO_BUILD_TESTS)
+  include(CTest)
+  if(BUILD_TESTING)
+    add_subdirectory(tests)
+  endif()
+endif()
+
+if(SBMPO_BUILD_BENCHMARKS)
+  if(NOT BUILD_TESTING)
+    include(CTest)
+  endif()
+  add_subdirectory(bench)
+endif()
+
+if(SBMPO_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()

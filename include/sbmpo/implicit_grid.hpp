@@ -1,0 +1,153 @@
+#pragma once
+//! @file implicit_grid.hpp
+//! The implicit grid of step 3: a spatial hash from grid cells to vertices.
+//!
+//! A cell is the integer vector floor(x[index_j] / resolution_j) over the keyed dimensions j.
+//! The table uses open addressing with linear probing at a load factor of at most 1/2. Each slot
+//! holds the 64-bit hash, the vertex index and an epoch stamp, so clear() is O(1); the cell's
+//! integer coordinates sit in a parallel flat array and are compared only on a hash match.
+//! All memory is taken by reserve(); find() and assign() never allocate.
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include "sbmpo/params.hpp"
+
+namespace sbmpo {
+
+//! Integer coordinates of one cell, with their hash.
+struct CellKey {
+  std::int32_t c[kMaxGridDims];
+  int dims = 0;
+  std::uint64_t hash = 0;
+};
+
+class ImplicitGrid {
+ public:
+  static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+
+  //! Configure the keyed dimensions and allocate room for `max_cells` occupied cells.
+  //! Returns false if the configuration is invalid (nothing is allocated then).
+  bool reserve(int dims, const int* index, const double* resolution, std::size_t max_cells) {
+    if (dims < 1 || dims > kMaxGridDims) return false;
+    for (int j = 0; j < dims; ++j) {
+      if (!(resolution[j] > 0.0) || !std::isfinite(resolution[j]) || index[j] < 0) return false;
+      index_[j] = index[j];
+      inv_res_[j] = 1.0 / resolution[j];
+    }
+    dims_ = dims;
+    std::size_t slots = 16;
+    while (slots < 2 * max_cells) slots <<= 1;
+    if (slots != slots_.size()) {
+      slots_.assign(slots, Slot{0, kNone, 0});
+      coords_.assign(slots * static_cast<std::size_t>(dims_), 0);
+      epoch_ = 1;
+    } else if (coords_.size() != slots * static_cast<std::size_t>(dims_)) {
+      coords_.assign(slots * static_cast<std::size_t>(dims_), 0);
+      clear();
+    } else {
+      clear();
+    }
+    mask_ = slots - 1;
+    max_cells_ = max_cells;
+    return true;
+  }
+
+  //! Forget every cell, in O(1) (the epoch stamp changes).
+  void clear() noexcept {
+    ++epoch_;
+    if (epoch_ == 0) {  // wrapped after 2^32 clears: reset stamps once
+      for (auto& s : slots_) s.epoch = 0;
+      epoch_ = 1;
+    }
+    size_ = 0;
+  }
+
+  int dims() const noexcept { return dims_; }
+  int index(int j) const noexcept { return index_[j]; }
+  std::size_t size() const noexcept { return size_; }
+  std::size_t slot_count() const noexcept { return slots_.size(); }
+
+  //! The cell containing state x (x[i] must be convertible to double).
+  template <class State>
+  CellKey key(const State& x) const noexcept {
+    CellKey k;
+    k.dims = dims_;
+    std::uint64_t h = 0x84222325CBF29CE4ull;
+    for (int j = 0; j < dims_; ++j) {
+      double v = std::floor(static_cast<double>(x[index_[j]]) * inv_res_[j]);
+      // Clamp to the int32 range (NaN maps to the lowest cell); keeps the key well defined.
+      if (!(v > -2147483647.0)) v = -2147483647.0;
+      if (v > 2147483647.0) v = 2147483647.0;
+      k.c[j] = static_cast<std::int32_t>(v);
+      h ^= static_cast<std::uint32_t>(k.c[j]);
+      h *= 0x100000001B3ull;
+      h ^= h >> 29;
+    }
+    h ^= h >> 32;
+    h *= 0xD6E8FEB86659FD93ull;
+    h ^= h >> 32;
+    k.hash = h;
+    return k;
+  }
+
+  //! The vertex stored for cell k, or kNone.
+  std::uint32_t find(const CellKey& k) const noexcept {
+    std::size_t i = k.hash & mask_;
+    for (;;) {
+      const Slot& s = slots_[i];
+      if (s.epoch != epoch_) return kNone;
+      if (s.hash == k.hash && same_coords(i, k)) return s.node;
+      i = (i + 1) & mask_;
+    }
+  }
+
+  //! Store `node` as the occupant of cell k, replacing any previous occupant.
+  //! Returns false when the table already holds max_cells cells and k is new.
+  bool assign(const CellKey& k, std::uint32_t node) noexcept {
+    std::size_t i = k.hash & mask_;
+    for (;;) {
+      Slot& s = slots_[i];
+      if (s.epoch != epoch_) {
+        if (size_ >= max_cells_) return false;
+        s.epoch = epoch_;
+        s.hash = k.hash;
+        s.node = node;
+        std::memcpy(&coords_[i * static_cast<std::size_t>(dims_)], k.c,
+                    sizeof(std::int32_t) * static_cast<std::size_t>(dims_));
+        ++size_;
+        return true;
+      }
+      if (s.hash == k.hash && same_coords(i, k)) {
+        s.node = node;
+        return true;
+      }
+      i = (i + 1) & mask_;
+    }
+  }
+
+ private:
+  struct Slot {
+    std::uint64_t hash;
+    std::uint32_t node;
+    std::uint32_t epoch;
+  };
+  bool same_coords(std::size_t slot, const CellKey& k) const noexcept {
+    const std::int32_t* c = &coords_[slot * static_cast<std::size_t>(dims_)];
+    for (int j = 0; j < dims_; ++j)
+      if (c[j] != k.c[j]) return false;
+    return true;
+  }
+
+  std::vector<Slot> slots_;
+  std::vector<std::int32_t> coords_;
+  std::size_t mask_ = 0, size_ = 0, max_cells_ = 0;
+  std::uint32_t epoch_ = 1;
+  int dims_ = 0;
+  int index_[kMaxGridDims] = {};
+  double inv_res_[kMaxGridDims] = {};
+};
+
+}  // namespace sbmpo

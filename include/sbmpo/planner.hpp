@@ -1,0 +1,325 @@
+#pragma once
+//! @file planner.hpp
+//! The SBMPO planner: a randomized A* search that samples only the control inputs, integrates
+//! the model over one step per edge, and prunes with an implicit grid. It implements steps 1-6
+//! of section II.A of Francis et al. (AIAA GNC 2013):
+//!   1. select the vertex of highest priority (lowest f = g + w h) from the open list (a binary
+//!      heap); stop if it is in the goal;
+//!   2. sample a control and integrate the model over one step from the selected vertex;
+//!   3. map the new state to its implicit-grid cell; if the cell is occupied, the new vertex
+//!      replaces the occupant only when it is cheaper, otherwise it is dropped;
+//!   4. evaluate the new vertex's cost g and heuristic h and push it on the open list;
+//!   5. repeat 2-4 for `samples_per_expansion` samples;
+//!   6. repeat 1-5 until the goal, max_iterations, max_nodes or the time budget.
+//!
+//! Vertices keep their true continuous states, so replaying the returned controls through the
+//! model reproduces the returned states. A replaced occupant is marked superseded (its children,
+//! built from its own state, keep a consistent chain) and is skipped when popped.
+//!
+//! Memory: the constructor (or set_params) allocates the node pool, the heap, the grid and the
+//! result buffers from the capacity parameters. plan() allocates nothing and throws nothing.
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "sbmpo/concepts.hpp"
+#include "sbmpo/costs.hpp"
+#include "sbmpo/implicit_grid.hpp"
+#include "sbmpo/open_list.hpp"
+#include "sbmpo/params.hpp"
+#include "sbmpo/result.hpp"
+#include "sbmpo/samplers.hpp"
+
+namespace sbmpo {
+
+//! Passed to the optional progress callback about every `progress_interval` expansions.
+struct Progress {
+  std::int64_t iterations;
+  std::int64_t nodes;
+  double best_heuristic;
+  double elapsed_s;
+};
+using ProgressCallback = void (*)(const Progress&, void* user);
+
+template <class State, class Control, class Model, class Heuristic, class Goal,
+          class Cost = ElapsedTimeCost, class Sampler = UniformBoxSampler<Control>>
+class Planner {
+  static_assert(check_interfaces<State, Control, Model, Heuristic, Goal, Cost, Sampler>::value,
+                "sbmpo interface check");
+
+ public:
+  using ResultType = Result<State, Control>;
+
+  explicit Planner(Model model = Model{}, Heuristic heuristic = Heuristic{}, Cost cost = Cost{},
+                   Sampler sampler = Sampler{}, const Params& params = Params{})
+      : model_(std::move(model)),
+        heuristic_(std::move(heuristic)),
+        cost_(std::move(cost)),
+        sampler_(std::move(sampler)) {
+    set_params(params);
+  }
+
+  //! Validate `p` and allocate the search memory it asks for. Returns InvalidParameters (and
+  //! keeps the planner unusable until a valid set is given) when a parameter is out of range;
+  //! `invalid_parameter()` names it. This is the only call that allocates.
+  Status set_params(const Params& p) {
+    params_ = p;
+    invalid_ = validate(p);
+    if (invalid_ != nullptr) return Status::InvalidParameters;
+    const std::size_t n = static_cast<std::size_t>(p.max_nodes);
+    if (pool_.size() < n) pool_.resize(n);
+    open_.reserve(n);
+    grid_.reserve(p.grid_dims, p.grid_index, p.grid_resolution, n);
+    const std::size_t path_cap =
+        std::min<std::size_t>(n, static_cast<std::size_t>(p.max_iterations) + 1) + 1;
+    result_.states.reserve(path_cap);
+    result_.controls.reserve(path_cap);
+    result_.times_s.reserve(path_cap);
+    return Status::Solved;
+  }
+
+  const Params& params() const noexcept { return params_; }
+  const char* invalid_parameter() const noexcept { return invalid_; }
+  Model& model() noexcept { return model_; }
+  const Model& model() const noexcept { return model_; }
+  Heuristic& heuristic() noexcept { return heuristic_; }
+  Cost& cost() noexcept { return cost_; }
+  Sampler& sampler() noexcept { return sampler_; }
+  const ImplicitGrid& grid() const noexcept { return grid_; }
+  const ResultType& result() const noexcept { return result_; }
+
+  //! Optional progress hook, called about every `interval` expansions from inside plan().
+  void set_progress_callback(ProgressCallback cb, void* user, int interval = 4096) noexcept {
+    progress_ = cb;
+    progress_user_ = user;
+    progress_interval_ = interval > 0 ? interval : 4096;
+  }
+
+  //! Plan from `start` to `goal`. Never throws, never allocates; returns a reference to the
+  //! planner's own result, valid until the next call.
+  const ResultType& plan(const State& start, const Goal& goal) noexcept {
+    const auto t0 = std::chrono::steady_clock::now();
+    ResultType& r = result_;
+    r.states.clear();
+    r.controls.clear();
+    r.times_s.clear();
+    r.cost = 0.0;
+    r.final_heuristic = 0.0;
+    r.iterations = r.nodes = r.replacements = r.rejected = 0;
+    r.invalid_parameter = invalid_;
+    r.planning_time_s = 0.0;
+    if (invalid_ != nullptr) {
+      r.status = Status::InvalidParameters;
+      return r;
+    }
+    if (!start_is_finite(start) || !model_.is_valid(start)) {
+      r.status = Status::InvalidStart;
+      r.planning_time_s = seconds_since(t0);
+      return r;
+    }
+
+    const Params& p = params_;
+    const double w = p.heuristic_weight;
+    const double dt = p.step_s;
+    const int n_samples = p.samples_per_expansion;
+    const std::uint32_t max_nodes = static_cast<std::uint32_t>(p.max_nodes);
+    const bool timed = p.time_budget_s > 0.0;
+
+    sampler_.reset(p.seed);
+    grid_.clear();
+    open_.clear();
+
+    std::uint32_t count = 0;
+    Node& root = pool_[count];
+    root.x = start;
+    root.u = Control{};
+    root.g = 0.0;
+    root.h = heuristic_(start);
+    root.parent = ImplicitGrid::kNone;
+    root.depth = 0;
+    root.closed = false;
+    root.superseded = false;
+    grid_.assign(grid_.key(start), count);
+    open_.push({w * root.h, root.h, count});
+    ++count;
+
+    std::uint32_t best = 0;  // lowest h seen: the best partial path
+    std::uint32_t final_node = ImplicitGrid::kNone;
+    Status status = Status::OpenListExhausted;
+
+    if (goal.contains(start)) {
+      final_node = 0;
+      status = Status::Solved;
+    }
+
+    Control u{};
+    State next{};
+    while (final_node == ImplicitGrid::kNone) {
+      if (open_.empty()) {
+        status = Status::OpenListExhausted;
+        break;
+      }
+      if (r.iterations >= p.max_iterations) {
+        status = Status::IterationLimit;
+        break;
+      }
+      if (timed && (r.iterations & 63) == 0 && seconds_since(t0) > p.time_budget_s) {
+        status = Status::TimeLimit;
+        break;
+      }
+      if (progress_ != nullptr && r.iterations > 0 && (r.iterations % progress_interval_) == 0) {
+        progress_(Progress{r.iterations, static_cast<std::int64_t>(count), pool_[best].h,
+                           seconds_since(t0)},
+                  progress_user_);
+      }
+
+      // Step 1: select the vertex with the lowest f.
+      const OpenList::Entry top = open_.pop();
+      Node& cur = pool_[top.node];
+      if (cur.superseded || cur.closed) continue;
+      if (goal.contains(cur.x)) {
+        final_node = top.node;
+        status = Status::Solved;
+        break;
+      }
+      cur.closed = true;
+      ++r.iterations;
+
+      bool full = false;
+      // Steps 2-5: sample, integrate, grid, evaluate.
+      for (int k = 0; k < n_samples; ++k) {
+        const Node& parent = pool_[top.node];
+        sampler_(parent.x, top.node, k, n_samples, u);
+        if (!model_.propagate(parent.x, u, dt, next)) {
+          ++r.rejected;
+          continue;
+        }
+        const double g = parent.g + cost_(parent.x, u, next, dt);
+        const CellKey key = grid_.key(next);
+        const std::uint32_t occupant = grid_.find(key);
+        if (occupant != ImplicitGrid::kNone) {
+          if (!(g < pool_[occupant].g)) continue;  // not cheaper: keep the occupant
+        }
+        if (count >= max_nodes) {
+          full = true;
+          break;
+        }
+        if (occupant != ImplicitGrid::kNone) {
+          pool_[occupant].superseded = true;
+          ++r.replacements;
+        }
+        Node& child = pool_[count];
+        child.x = next;
+        child.u = u;
+        child.g = g;
+        child.h = heuristic_(next);
+        child.parent = top.node;
+        child.depth = pool_[top.node].depth + 1;
+        child.closed = false;
+        child.superseded = false;
+        grid_.assign(key, count);
+        open_.push({g + w * child.h, child.h, count});
+        if (child.h < pool_[best].h) best = count;
+        const std::uint32_t id = count++;
+        if (p.goal_check_on_generation && goal.contains(next)) {
+          final_node = id;
+          status = Status::Solved;
+          break;
+        }
+      }
+      if (full) {
+        status = Status::NodeLimit;
+        break;
+      }
+    }
+
+    r.nodes = count;
+    r.status = status;
+    extract_path(final_node != ImplicitGrid::kNone ? final_node : best, dt);
+    r.planning_time_s = seconds_since(t0);
+    return r;
+  }
+
+ private:
+  struct Node {
+    State x{};
+    Control u{};  //!< control applied on the edge from the parent
+    double g = 0.0;
+    double h = 0.0;
+    std::uint32_t parent = ImplicitGrid::kNone;
+    std::uint32_t depth = 0;
+    bool closed = false;
+    bool superseded = false;
+  };
+
+  static double seconds_since(std::chrono::steady_clock::time_point t0) noexcept {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  bool start_is_finite(const State& s) const noexcept {
+    for (int j = 0; j < grid_.dims(); ++j)
+      if (!std::isfinite(static_cast<double>(s[grid_.index(j)]))) return false;
+    return true;
+  }
+
+  static const char* validate(const Params& p) noexcept {
+    if (!(p.step_s > 0.0) || !std::isfinite(p.step_s)) return "step_s";
+    if (p.samples_per_expansion < 1) return "samples_per_expansion";
+    if (p.max_iterations < 1) return "max_iterations";
+    if (p.max_nodes < 1 || p.max_nodes >= 0x7FFFFFFF) return "max_nodes";
+    if (!std::isfinite(p.time_budget_s) || p.time_budget_s < 0.0) return "time_budget_s";
+    if (!(p.heuristic_weight >= 0.0) || !std::isfinite(p.heuristic_weight))
+      return "heuristic_weight";
+    if (p.grid_dims < 1 || p.grid_dims > kMaxGridDims) return "grid_dims";
+    constexpr int state_dim = state_dim_or_zero();
+    for (int j = 0; j < p.grid_dims; ++j) {
+      if (p.grid_index[j] < 0 || (state_dim > 0 && p.grid_index[j] >= state_dim))
+        return "grid_index";
+      if (!(p.grid_resolution[j] > 0.0) || !std::isfinite(p.grid_resolution[j]))
+        return "grid_resolution";
+    }
+    return nullptr;
+  }
+
+  static constexpr int state_dim_or_zero() noexcept {
+    if constexpr (detail::has_fixed_dim<State>::value) return vector_dim<State>;
+    return 0;
+  }
+
+  void extract_path(std::uint32_t last, double dt) noexcept {
+    ResultType& r = result_;
+    const Node& end = pool_[last];
+    const std::size_t len = static_cast<std::size_t>(end.depth) + 1;
+    r.states.resize(len);  // within the capacity reserved by set_params: no allocation
+    r.times_s.resize(len);
+    r.controls.resize(len - 1);
+    std::uint32_t i = last;
+    for (std::size_t k = len; k-- > 0;) {
+      const Node& nd = pool_[i];
+      r.states[k] = nd.x;
+      r.times_s[k] = static_cast<double>(k) * dt;
+      if (k > 0) r.controls[k - 1] = nd.u;
+      i = nd.parent;
+    }
+    r.cost = end.g;
+    r.final_heuristic = end.h;
+  }
+
+  Model model_;
+  Heuristic heuristic_;
+  Cost cost_;
+  Sampler sampler_;
+  Params params_{};
+  const char* invalid_ = "not configured";
+  std::vector<Node> pool_;
+  OpenList open_;
+  ImplicitGrid grid_;
+  ResultType result_;
+  ProgressCallback progress_ = nullptr;
+  void* progress_user_ = nullptr;
+  int progress_interval_ = 4096;
+};
+
+}  // namespace sbmpo

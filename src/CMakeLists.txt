@@ -1,0 +1,1 @@
+# CLI sources: added by the sbmpo-plan work

@@ -1,0 +1,37 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+include(SbmpoWarnings)
+
+# One executable per test source. Folders map to the targets the tests need:
+#   core/       sbmpo::sbmpo only (Eigen)        spacecraft/  sbmpo::sbmpo only
+#   fcl/        sbmpo::fcl                       cli/         the sbmpo-plan binary
+function(sbmpo_add_gtest src)
+  cmake_parse_arguments(A "" "" "LIBS" ${ARGN})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE sbmpo::sbmpo GTest::gtest GTest::gtest_main ${A_LIBS})
+  sbmpo_set_warnings(${name})
+  if(SBMPO_SANITIZE)
+    target_compile_options(${name} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+                           -fno-sanitize-recover=all)
+    target_link_options(${name} PRIVATE -fsanitize=address,undefined)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endfunction()
+
+file(GLOB SBMPO_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
+file(GLOB SBMPO_SC_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/spacecraft/*.cpp)
+foreach(t ${SBMPO_CORE_TESTS} ${SBMPO_SC_TESTS})
+  sbmpo_add_gtest(${t})
+endforeach()
+
+if(SBMPO_BUILD_FCL AND NOT SBMPO_NO_EXCEPTIONS)
+  file(GLOB SBMPO_FCL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fcl/*.cpp)
+  foreach(t ${SBMPO_FCL_TESTS})
+    sbmpo_add_gtest(${t} LIBS sbmpo::fcl)
+  endforeach()
+endif()
+
+if(SBMPO_BUILD_CLI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
+  add_subdirectory(cli)
+endif()
