@@ -1,0 +1,10 @@
+# A downstream project that uses an installed sbmpo: one find_package, one link line.
+cmake_minimum_required(VERSION 3.16)
+project(sbmpo_consumer LANGUAGES CXX)
+find_package(sbmpo REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE sbmpo::sbmpo)
+if(TARGET sbmpo::fcl)
+  add_executable(consumer_fcl main_fcl.cpp)
+  target_link_libraries(consumer_fcl PRIVATE sbmpo::fcl)
+endif()

@@ -1,0 +1,92 @@
+// The implicit grid against a brute-force linear scan, and the binary heap against sorting.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "sbmpo/implicit_grid.hpp"
+#include "sbmpo/open_list.hpp"
+#include "sbmpo/rng.hpp"
+
+TEST(ImplicitGrid, MatchesLinearScan) {
+  constexpr int D = 5;
+  const int idx[D] = {0, 2, 3, 5, 6};
+  const double res[D] = {0.5, 1.0, 0.1, 2.0, 0.3};
+  sbmpo::ImplicitGrid g;
+  ASSERT_TRUE(g.reserve(D, idx, res, 5000));
+  sbmpo::Rng rng(5);
+  struct Entry {
+    std::array<long, D> cell;
+    std::uint32_t node;
+  };
+  std::vector<Entry> brute;
+  for (std::uint32_t n = 0; n < 4000; ++n) {
+    std::array<double, 7> x{};
+    for (auto& v : x) v = std::floor(-3 + 6 * rng.uniform01()) * 0.37 + 0.01 * rng.uniform01();
+    const sbmpo::CellKey k = g.key(x);
+    std::array<long, D> cell;
+    for (int j = 0; j < D; ++j) cell[j] = static_cast<long>(std::floor(x[idx[j]] / res[j]));
+    for (int j = 0; j < D; ++j) ASSERT_EQ(k.c[j], cell[j]);
+    // lookup before insert agrees with the scan
+    auto it = std::find_if(brute.begin(), brute.end(), [&](const Entry& e) { return e.cell == cell; });
+    const std::uint32_t found = g.find(k);
+    if (it == brute.end()) {
+      ASSERT_EQ(found, sbmpo::ImplicitGrid::kNone);
+      brute.push_back({cell, n});
+    } else {
+      ASSERT_EQ(found, it->node);
+      if (rng() % 2) it->node = n;  // replace the occupant sometimes
+      else continue;
+    }
+    ASSERT_TRUE(g.assign(k, n));
+  }
+  EXPECT_EQ(g.size(), brute.size());
+  for (const auto& e : brute) {
+    sbmpo::CellKey k = g.key(std::array<double, 7>{});
+    // rebuild the key from the cell by using a point at the cell's centre
+    std::array<double, 7> x{};
+    for (int j = 0; j < D; ++j) x[idx[j]] = (static_cast<double>(e.cell[j]) + 0.5) * res[j];
+    k = g.key(x);
+    EXPECT_EQ(g.find(k), e.node);
+  }
+  g.clear();
+  EXPECT_EQ(g.size(), 0u);
+  EXPECT_EQ(g.find(g.key(std::array<double, 7>{})), sbmpo::ImplicitGrid::kNone);
+}
+
+TEST(ImplicitGrid, RejectsBadConfigurationAndRespectsCapacity) {
+  sbmpo::ImplicitGrid g;
+  const int idx[2] = {0, 1};
+  const double bad[2] = {1.0, 0.0};
+  EXPECT_FALSE(g.reserve(2, idx, bad, 10));
+  EXPECT_FALSE(g.reserve(0, idx, bad, 10));
+  const double res[2] = {1.0, 1.0};
+  ASSERT_TRUE(g.reserve(2, idx, res, 3));
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(g.assign(g.key(std::array<double, 2>{double(i), 0}), i));
+  EXPECT_FALSE(g.assign(g.key(std::array<double, 2>{9.0, 0}), 9));
+  EXPECT_TRUE(g.assign(g.key(std::array<double, 2>{1.5, 0.2}), 7));  // existing cell: replace
+  EXPECT_EQ(g.find(g.key(std::array<double, 2>{1.0, 0.0})), 7u);
+  // NaN and huge values map to a defined cell and do not crash
+  EXPECT_EQ(g.find(g.key(std::array<double, 2>{NAN, 1e300})), sbmpo::ImplicitGrid::kNone);
+}
+
+TEST(OpenList, PopsInSortedOrder) {
+  sbmpo::OpenList h;
+  h.reserve(3000);
+  sbmpo::Rng rng(9);
+  std::vector<sbmpo::OpenList::Entry> all;
+  for (std::uint32_t i = 0; i < 3000; ++i) {
+    const sbmpo::OpenList::Entry e{std::floor(rng.uniform01() * 50), rng.uniform01(), i};
+    all.push_back(e);
+    ASSERT_TRUE(h.push(e));
+  }
+  EXPECT_FALSE(h.push({0, 0, 0})) << "push beyond capacity must fail";
+  std::sort(all.begin(), all.end(), sbmpo::OpenList::less);
+  for (const auto& e : all) {
+    const auto p = h.pop();
+    ASSERT_EQ(p.node, e.node);
+  }
+  EXPECT_TRUE(h.empty());
+}
