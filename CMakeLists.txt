@@ -26,7 +26,6 @@ option(SBMPO_BUILD_EXAMPLES "Build the sbmpo examples" ${PROJECT_IS_TOP_LEVEL})
 option(SBMPO_BUILD_FCL "Build the sbmpo::fcl obstacle target (needs fcl and ccd)" ON)
 option(SBMPO_BUILD_CLI "Build the sbmpo-plan command-line tool (needs yaml-cpp and fcl)" ${PROJECT_IS_TOP_LEVEL})
 option(SBMPO_SANITIZE "Build tests with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(SBMPO_NO_EXCEPTIONS "Build the core tests with -fno-exceptions" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 

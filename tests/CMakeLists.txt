@@ -25,7 +25,15 @@ foreach(t ${SBMPO_CORE_TESTS} ${SBMPO_SC_TESTS})
   sbmpo_add_gtest(${t})
 endforeach()
 
-if(SBMPO_BUILD_FCL AND NOT SBMPO_NO_EXCEPTIONS)
+# The core compiled with -fno-exceptions, as flight software builds it.
+add_executable(core_no_exceptions noexcept/core_no_exceptions.cpp)
+target_link_libraries(core_no_exceptions PRIVATE sbmpo::sbmpo)
+target_compile_options(core_no_exceptions PRIVATE -fno-exceptions)
+sbmpo_set_warnings(core_no_exceptions)
+add_test(NAME core_no_exceptions COMMAND core_no_exceptions)
+set_tests_properties(core_no_exceptions PROPERTIES LABELS unit)
+
+if(SBMPO_BUILD_FCL)
   file(GLOB SBMPO_FCL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fcl/*.cpp)
   foreach(t ${SBMPO_FCL_TESTS})
     sbmpo_add_gtest(${t} LIBS sbmpo::fcl)

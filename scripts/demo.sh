@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Quick-start command 1: install what is missing, build (Release), and plan the paper's cluttered
+# rendezvous scenario, writing the trajectory CSV, the JSON summary and a PNG plot to out/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+BUILD=${SBMPO_BUILD_DIR:-build}
+cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$BUILD" -j"$(nproc)" --target sbmpo-plan
+mkdir -p out
+"$BUILD"/src/sbmpo-plan examples/scenarios/paper-cluttered.yaml \
+  --out out/paper-cluttered.csv --summary out/paper-cluttered.json --plot out/paper-cluttered.png
+echo "wrote out/paper-cluttered.csv, out/paper-cluttered.json, out/paper-cluttered.png"
