@@ -57,6 +57,19 @@
 //!   void operator()(const State& from, std::uint32_t node_id, int k, int n, Control& out);
 //! };
 //! @endcode
+//!
+//! ### Connector (optional; default sbmpo::NoConnector)
+//! The analytic expansion of Hybrid A* and kinodynamic A*: from a selected vertex, propose a
+//! short open-loop control sequence that reaches the goal directly. The planner integrates it
+//! through Model::propagate (so validity and the returned states stay the model's own), accepts
+//! it only if every edge is valid and the final state is in the goal, and then stops.
+//! @code
+//! struct MyConnector {
+//!   // Write up to `capacity` (control, duration) pairs taking `from` to the goal; return how many
+//!   // were written, or 0 to decline (e.g. too far from the goal). Durations are in seconds, > 0.
+//!   int operator()(const State& from, Control* controls, double* durations_s, int capacity);
+//! };
+//! @endcode
 
 #include <cstdint>
 #include <type_traits>
@@ -124,6 +137,18 @@ struct has_sample<Sm, S, C,
                   void_t<decltype(std::declval<Sm&>()(std::declval<const S&>(), std::uint32_t{0}, 0,
                                                       0, std::declval<C&>()))>> : std::true_type {};
 
+template <class Cn, class S, class C, class = void>
+struct has_connect : std::false_type {};
+template <class Cn, class S, class C>
+struct has_connect<Cn, S, C,
+                   void_t<decltype(std::declval<Cn&>()(std::declval<const S&>(),
+                                                       std::declval<C*>(), std::declval<double*>(),
+                                                       0))>>
+    : std::is_convertible<decltype(std::declval<Cn&>()(std::declval<const S&>(),
+                                                       std::declval<C*>(),
+                                                       std::declval<double*>(), 0)),
+                          int> {};
+
 template <class S, class = void>
 struct has_subscript : std::false_type {};
 template <class S>
@@ -133,8 +158,16 @@ struct has_subscript<S, void_t<decltype(static_cast<double>(std::declval<const S
 }  // namespace detail
 
 //! Compile-time check of every documented requirement; instantiated by Planner.
+//! The default Connector: never connects.
+struct NoConnector {
+  template <class State, class Control>
+  int operator()(const State&, Control*, double*, int) noexcept {
+    return 0;
+  }
+};
+
 template <class State, class Control, class Model, class Heuristic, class Goal, class Cost,
-          class Sampler>
+          class Sampler, class Connector = NoConnector>
 struct check_interfaces {
   static_assert(std::is_copy_assignable<State>::value && std::is_default_constructible<State>::value,
                 "State must be default-constructible and copy-assignable");
@@ -160,6 +193,9 @@ struct check_interfaces {
   static_assert(detail::has_sample<Sampler, State, Control>::value,
                 "Sampler must provide: void operator()(const State&, std::uint32_t node_id, int k, "
                 "int n, Control& out)");
+  static_assert(detail::has_connect<Connector, State, Control>::value,
+                "Connector must provide: int operator()(const State& from, Control* controls, "
+                "double* durations_s, int capacity)");
   static constexpr bool value = true;
 };
 

@@ -9,6 +9,8 @@ namespace sbmpo {
 
 //! Largest number of state dimensions the implicit grid can key on.
 inline constexpr int kMaxGridDims = 16;
+//! Largest number of segments an analytic connection (Connector) may return.
+inline constexpr int kMaxConnectSegments = 64;
 
 struct Params {
   double step_s = 1.0;              //!< planning step: each edge holds one control for step_s seconds
@@ -21,6 +23,10 @@ struct Params {
 
   double heuristic_weight = 1.0;    //!< f = g + w h. w > 1 is weighted A*: faster, cost within w x optimum
   bool goal_check_on_generation = false;  //!< also stop when a generated (not yet expanded) vertex is in the goal
+
+  //! Analytic expansion: try the Connector on every connect_every-th selected vertex
+  //! (0 = never). Only used when the planner has a Connector other than NoConnector.
+  int connect_every = 1;
 
   //! The implicit grid: number of keyed state dimensions, their indices and their resolutions
   //! (cell size in the units of that state component).

@@ -22,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "sbmpo/concepts.hpp"
@@ -44,20 +45,25 @@ struct Progress {
 using ProgressCallback = void (*)(const Progress&, void* user);
 
 template <class State, class Control, class Model, class Heuristic, class Goal,
-          class Cost = ElapsedTimeCost, class Sampler = UniformBoxSampler<Control>>
+          class Cost = ElapsedTimeCost, class Sampler = UniformBoxSampler<Control>,
+          class Connector = NoConnector>
 class Planner {
-  static_assert(check_interfaces<State, Control, Model, Heuristic, Goal, Cost, Sampler>::value,
-                "sbmpo interface check");
+  static_assert(
+      check_interfaces<State, Control, Model, Heuristic, Goal, Cost, Sampler, Connector>::value,
+      "sbmpo interface check");
+  static constexpr bool kHasConnector = !std::is_same<Connector, NoConnector>::value;
 
  public:
   using ResultType = Result<State, Control>;
 
   explicit Planner(Model model = Model{}, Heuristic heuristic = Heuristic{}, Cost cost = Cost{},
-                   Sampler sampler = Sampler{}, const Params& params = Params{})
+                   Sampler sampler = Sampler{}, const Params& params = Params{},
+                   Connector connector = Connector{})
       : model_(std::move(model)),
         heuristic_(std::move(heuristic)),
         cost_(std::move(cost)),
-        sampler_(std::move(sampler)) {
+        sampler_(std::move(sampler)),
+        connector_(std::move(connector)) {
     set_params(params);
   }
 
@@ -73,7 +79,8 @@ class Planner {
     open_.reserve(n);
     grid_.reserve(p.grid_dims, p.grid_index, p.grid_resolution, n);
     const std::size_t path_cap =
-        std::min<std::size_t>(n, static_cast<std::size_t>(p.max_iterations) + 1) + 1;
+        std::min<std::size_t>(n, static_cast<std::size_t>(p.max_iterations) + 1) + 1 +
+        static_cast<std::size_t>(kMaxConnectSegments);
     result_.states.reserve(path_cap);
     result_.controls.reserve(path_cap);
     result_.times_s.reserve(path_cap);
@@ -87,6 +94,7 @@ class Planner {
   Heuristic& heuristic() noexcept { return heuristic_; }
   Cost& cost() noexcept { return cost_; }
   Sampler& sampler() noexcept { return sampler_; }
+  Connector& connector() noexcept { return connector_; }
   const ImplicitGrid& grid() const noexcept { return grid_; }
   const ResultType& result() const noexcept { return result_; }
 
@@ -107,7 +115,9 @@ class Planner {
     r.times_s.clear();
     r.cost = 0.0;
     r.final_heuristic = 0.0;
-    r.iterations = r.nodes = r.replacements = r.rejected = 0;
+    r.iterations = r.nodes = r.replacements = r.rejected = r.connect_attempts = 0;
+    r.connected_segments = 0;
+    conn_count_ = 0;
     r.invalid_parameter = invalid_;
     r.planning_time_s = 0.0;
     if (invalid_ != nullptr) {
@@ -186,6 +196,14 @@ class Planner {
       }
       cur.closed = true;
       ++r.iterations;
+      if constexpr (kHasConnector) {
+        if (p.connect_every > 0 && (r.iterations - 1) % p.connect_every == 0 &&
+            try_connect(top.node, goal)) {
+          final_node = top.node;
+          status = Status::Solved;
+          break;
+        }
+      }
 
       bool full = false;
       // Steps 2-5: sample, integrate, grid, evaluate.
@@ -254,6 +272,26 @@ class Planner {
     bool superseded = false;
   };
 
+  //! Analytic expansion from vertex `id`: integrate the connector's proposal through the model;
+  //! keep it (in conn_*) only if every edge is valid and it ends in the goal.
+  bool try_connect(std::uint32_t id, const Goal& goal) noexcept {
+    ++result_.connect_attempts;
+    const int n = connector_(pool_[id].x, conn_u_, conn_dt_, kMaxConnectSegments);
+    if (n <= 0 || n > kMaxConnectSegments) return false;
+    State x = pool_[id].x;
+    double c = 0.0;
+    for (int i = 0; i < n; ++i) {
+      if (!(conn_dt_[i] > 0.0) || !std::isfinite(conn_dt_[i])) return false;
+      if (!model_.propagate(x, conn_u_[i], conn_dt_[i], conn_x_[i])) return false;
+      c += cost_(x, conn_u_[i], conn_x_[i], conn_dt_[i]);
+      x = conn_x_[i];
+    }
+    if (!goal.contains(x)) return false;
+    conn_count_ = n;
+    conn_cost_ = c;
+    return true;
+  }
+
   static double seconds_since(std::chrono::steady_clock::time_point t0) noexcept {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
@@ -272,6 +310,7 @@ class Planner {
     if (!std::isfinite(p.time_budget_s) || p.time_budget_s < 0.0) return "time_budget_s";
     if (!(p.heuristic_weight >= 0.0) || !std::isfinite(p.heuristic_weight))
       return "heuristic_weight";
+    if (p.connect_every < 0) return "connect_every";
     if (p.grid_dims < 1 || p.grid_dims > kMaxGridDims) return "grid_dims";
     constexpr int state_dim = state_dim_or_zero();
     for (int j = 0; j < p.grid_dims; ++j) {
@@ -292,9 +331,10 @@ class Planner {
     ResultType& r = result_;
     const Node& end = pool_[last];
     const std::size_t len = static_cast<std::size_t>(end.depth) + 1;
-    r.states.resize(len);  // within the capacity reserved by set_params: no allocation
-    r.times_s.resize(len);
-    r.controls.resize(len - 1);
+    const std::size_t extra = static_cast<std::size_t>(conn_count_);
+    r.states.resize(len + extra);  // within the capacity reserved by set_params: no allocation
+    r.times_s.resize(len + extra);
+    r.controls.resize(len + extra - 1);
     std::uint32_t i = last;
     for (std::size_t k = len; k-- > 0;) {
       const Node& nd = pool_[i];
@@ -305,12 +345,30 @@ class Planner {
     }
     r.cost = end.g;
     r.final_heuristic = end.h;
+    double t = static_cast<double>(len - 1) * dt;
+    for (std::size_t k = 0; k < extra; ++k) {
+      r.controls[len - 1 + k] = conn_u_[k];
+      t += conn_dt_[k];
+      r.states[len + k] = conn_x_[k];
+      r.times_s[len + k] = t;
+    }
+    if (extra > 0) {
+      r.cost += conn_cost_;
+      r.final_heuristic = heuristic_(conn_x_[extra - 1]);
+      r.connected_segments = conn_count_;
+    }
   }
 
   Model model_;
   Heuristic heuristic_;
   Cost cost_;
   Sampler sampler_;
+  Connector connector_;
+  Control conn_u_[kMaxConnectSegments]{};
+  double conn_dt_[kMaxConnectSegments]{};
+  State conn_x_[kMaxConnectSegments]{};
+  int conn_count_ = 0;
+  double conn_cost_ = 0.0;
   Params params_{};
   const char* invalid_ = "not configured";
   std::vector<Node> pool_;

@@ -32,7 +32,8 @@ inline const char* to_string(Status s) noexcept {
 }
 
 //! The planned trajectory. `states[i]` is the state at `times_s[i]`; `controls[i]` is held over
-//! [times_s[i], times_s[i+1]), so `controls.size() == states.size() - 1`. Replaying the controls
+//! [times_s[i], times_s[i+1]), so `controls.size() == states.size() - 1`. Sampled edges last
+//! one planning step; the last `connected_segments` edges (analytic connection) may differ. Replaying the controls
 //! through the model's propagate() from states[0] reproduces `states` exactly: vertices keep their
 //! continuous states, never a grid-cell centre.
 //!
@@ -51,6 +52,8 @@ struct Result {
   std::int64_t nodes = 0;        //!< vertices generated and stored
   std::int64_t replacements = 0; //!< grid cells whose occupant was replaced by a cheaper vertex
   std::int64_t rejected = 0;     //!< generated edges rejected by the model (invalid)
+  std::int64_t connect_attempts = 0;  //!< analytic connections tried (Connector)
+  int connected_segments = 0;    //!< trailing edges that came from the analytic connection
   double planning_time_s = 0.0;  //!< wall-clock time spent in plan()
 
   bool solved() const noexcept { return status == Status::Solved; }
