@@ -43,7 +43,7 @@ Eigen::Quaterniond to_eigen(const Quat& q) { return Eigen::Quaterniond(q[0], q[1
 // A physical, non-diagonal inertia: R diag(l) R^T with random R and moments meeting the triangle
 // inequality.
 Eigen::Matrix3d random_inertia(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(8.0, 20.0);
+  std::uniform_real_distribution<double> u(10.0, 18.0);  // 10 + 10 > 18: physical
   const Eigen::Matrix3d r = sc::rotation_matrix(random_quat(rng));
   const Eigen::Vector3d l(u(rng), u(rng), u(rng));
   return r * l.asDiagonal() * r.transpose();

@@ -23,9 +23,12 @@ using ElapsedTimeCost = sbmpo::ElapsedTimeCost;
 //! arc whenever the edge curves or the velocity reverses inside the step. With `segments = n > 1`
 //! it is the length of an n-segment polyline of the cubic Hermite curve through (r, v) at both
 //! ends; that curve is the exact trajectory when the target-frame acceleration is constant over
-//! the step (attitude held), so the value approaches the true arc from below as n grows. Either
-//! way the cost never exceeds the arc length of a constant-acceleration edge, which keeps
-//! MinDistanceHeuristic's bound meaningful; the price of n > 1 is n norms per edge.
+//! the step (attitude held), so the value approaches the true arc from below as n grows. The
+//! chord never exceeds the arc of any edge, and the polyline never exceeds the arc of a
+//! constant-acceleration edge. Note the consequence for A*: MinDistanceHeuristic bounds the arc
+//! length still to fly, and a sum of chords can be shorter than that arc (most where the velocity
+//! reverses inside a step), so against the chord cost the heuristic is near-optimistic rather
+//! than strictly admissible; more segments close the gap at the price of n norms per edge.
 class PathLengthCost {
  public:
   explicit PathLengthCost(int segments = 1) noexcept : segments_(segments > 0 ? segments : 1) {}

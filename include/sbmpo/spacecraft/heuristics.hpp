@@ -83,11 +83,12 @@ struct MinTimeOptions {
 //! Attitude, AttitudeBound::PerAxis: phi = attitude_error_rad(q, q_goal), and axis i is treated
 //! as the double integrator phi_i'' = (J⁻¹τ)_i from (phi_i, omega_i) to (0, omega_goal_i), with
 //! |(J⁻¹τ)_i| <= alpha_i = sum_j |J⁻¹_ij| tau_max_j (the exact max over the torque box; tau_max_i /
-//! J_ii for a diagonal J). This is exact, hence admissible, for the linearised attitude
+//! J_ii for a diagonal J). Each axis time is a true lower bound for the linearised attitude
 //! dynamics (phi' = omega, no gyroscopic term). It is only near-optimistic for the real model:
-//!   - at large angles phi' = omega + ½ phi × omega + O(|phi|²) couples the axes; the known
-//!     time-optimal slews of a symmetric body with box torques are not eigen-axis and beat this
-//!     bound by up to about 10 % near 180 deg (Bilimoria & Wie, 1993);
+//!   - at large angles phi' = omega + ½ phi × omega + O(|phi|²) couples the axes. Time-optimal
+//!     slews of a symmetric body with independent per-axis torque limits are not eigen-axis
+//!     (Bilimoria & Wie, 1993) and are somewhat faster for large angles, so there this bound,
+//!     which equals the eigen-axis time for the cube, overestimates by that margin;
 //!   - with rates not parallel to phi, and for a non-isotropic J (the ω × Jω term), the axes are
 //!     coupled the same way.
 //! For rest-to-rest eigen-axis slews of an isotropic J (the paper's cube) it equals the eigen-axis
@@ -122,14 +123,40 @@ class MinTimeHeuristic {
     geo_alpha_radps2_ = params.max_torque_Nm.norm() * inv_lambda_min_;
     geo_goal_speed_radps_ = (inertia_ * goal.segment<3>(kOmega)).norm() * inv_lambda_min_;
     goal_q_conj_ = quat_conjugate(goal.segment<4>(kQuat));
+    alpha_min_radps2_ = alpha_radps2_.minCoeff();
+    goal_rate_max_radps_ = options.attitude == AttitudeBound::Geodesic
+                               ? geo_goal_speed_radps_
+                               : goal.segment<3>(kOmega).cwiseAbs().maxCoeff();
   }
   MinTimeHeuristic(const SpacecraftParams& params, const GoalRegion& goal,
                    const MinTimeOptions& options = MinTimeOptions{}) noexcept
       : MinTimeHeuristic(params, goal.state(), options) {}
 
   //! Heuristic interface: max of the translation and attitude bounds, s.
+  //! The attitude bound is skipped (same result, less work) when the translation bound already
+  //! exceeds attitude_upper_bound_s(x), which is usual far from the goal.
   double operator()(const State& x) const noexcept {
-    return std::fmax(translation_time_s(x), attitude_time_s(x));
+    const double t = translation_time_s(x);
+    if (options_.attitude == AttitudeBound::None || t >= attitude_upper_bound_s(x)) return t;
+    return std::fmax(t, attitude_time_s(x));
+  }
+
+  //! A cheap number >= attitude_time_s(x): the time of the feasible 1-D profile "brake to rest,
+  //! rest-to-rest over the largest possible angle (pi), accelerate to the goal rate", with the
+  //! slowest axis' bound and the largest rates. Needs no quaternion algebra and one square root.
+  double attitude_upper_bound_s(const State& x) const noexcept {
+    constexpr double kPi = 3.14159265358979323846;
+    double w, a;
+    if (options_.attitude == AttitudeBound::Geodesic) {
+      w = (inertia_ * x.segment<3>(kOmega)).norm() * inv_lambda_min_;
+      a = geo_alpha_radps2_;
+    } else {
+      w = x.segment<3>(kOmega).cwiseAbs().maxCoeff();
+      a = alpha_min_radps2_;
+    }
+    const double wg = goal_rate_max_radps_;
+    const double t = (w + wg) / a + 2.0 * std::sqrt((kPi + 0.5 * (w * w + wg * wg) / a) / a);
+    return t * (1.0 + 1e-9);  // margin over the rounding of the exact bounds
   }
 
   //! Max over the three target axes of the bang-bang time, s.
@@ -187,6 +214,8 @@ class MinTimeHeuristic {
   double inv_lambda_min_ = 0.0;
   double geo_alpha_radps2_ = 0.0;
   double geo_goal_speed_radps_ = 0.0;
+  double alpha_min_radps2_ = 0.0;
+  double goal_rate_max_radps_ = 0.0;
   Quat goal_q_conj_;
 };
 

@@ -155,7 +155,8 @@ class SpacecraftModel {
     }
   }
 
-  //! dx/dt of eq. (2) at (x, u).
+  //! dx/dt of eq. (2) at (x, u). derivative() and step() assume valid params (with invalid ones
+  //! the mass and inertia inverses are left at zero); propagate() checks.
   State derivative(const State& x, const Control& u) const noexcept {
     return spacecraft_derivative(x, u, inv_mass_, params_.inertia_kgm2, inv_inertia_);
   }
