@@ -10,7 +10,7 @@ namespace sbmpo {
 //! Largest number of state dimensions the implicit grid can key on.
 inline constexpr int kMaxGridDims = 16;
 //! Largest number of segments an analytic connection (Connector) may return.
-inline constexpr int kMaxConnectSegments = 64;
+inline constexpr int kMaxConnectSegments = 512;
 
 struct Params {
   double step_s = 1.0;              //!< planning step: each edge holds one control for step_s seconds

@@ -13,14 +13,24 @@
 
 namespace sbmpo {
 
-//! Minimum time (s) to go from (x0, v0) to (xf, vf) under -a_lo <= a <= a_hi. Returns +inf only
-//! if a bound is not positive.
-inline double bang_bang_min_time(double x0, double v0, double xf, double vf, double a_lo,
-                                 double a_hi) noexcept {
-  if (!(a_lo > 0.0) || !(a_hi > 0.0)) return std::numeric_limits<double>::infinity();
+//! The time-optimal bang-bang profile: acceleration a1 for t1 seconds, then a2 for t2 seconds
+//! (a1, a2 in {-a_lo, +a_hi}; either duration may be zero). `feasible` is false only when a
+//! bound is not positive.
+struct BangBangProfile {
+  bool feasible = false;
+  double a1 = 0.0, t1 = 0.0;  //!< first arc: acceleration (m/s^2) and duration (s)
+  double a2 = 0.0, t2 = 0.0;  //!< second arc
+  double total() const noexcept { return t1 + t2; }
+};
+
+//! The fastest profile from (x0, v0) to (xf, vf) under -a_lo <= a <= a_hi.
+inline BangBangProfile bang_bang_profile(double x0, double v0, double xf, double vf, double a_lo,
+                                         double a_hi) noexcept {
+  BangBangProfile best;
+  if (!(a_lo > 0.0) || !(a_hi > 0.0)) return best;
   const double d = xf - x0;
   const double ka = 0.5 / a_hi, kb = 0.5 / a_lo;
-  double best = std::numeric_limits<double>::infinity();
+  double best_t = std::numeric_limits<double>::infinity();
   // Tolerance for the feasibility of the switching velocity, relative to the speeds involved.
   const double tol = 1e-12 * (1.0 + std::fabs(v0) + std::fabs(vf));
 
@@ -32,8 +42,11 @@ inline double bang_bang_min_time(double x0, double v0, double xf, double vf, dou
       const double s = std::sqrt(vm2);
       for (double vm : {s, -s}) {
         if (vm + tol >= v0 && vm + tol >= vf) {
-          const double t = std::fmax(0.0, vm - v0) / a_hi + std::fmax(0.0, vm - vf) / a_lo;
-          if (t < best) best = t;
+          const double t1 = std::fmax(0.0, vm - v0) / a_hi, t2 = std::fmax(0.0, vm - vf) / a_lo;
+          if (t1 + t2 < best_t) {
+            best_t = t1 + t2;
+            best = BangBangProfile{true, a_hi, t1, -a_lo, t2};
+          }
         }
       }
     }
@@ -46,13 +59,24 @@ inline double bang_bang_min_time(double x0, double v0, double xf, double vf, dou
       const double s = std::sqrt(vm2);
       for (double vm : {s, -s}) {
         if (vm - tol <= v0 && vm - tol <= vf) {
-          const double t = std::fmax(0.0, v0 - vm) / a_lo + std::fmax(0.0, vf - vm) / a_hi;
-          if (t < best) best = t;
+          const double t1 = std::fmax(0.0, v0 - vm) / a_lo, t2 = std::fmax(0.0, vf - vm) / a_hi;
+          if (t1 + t2 < best_t) {
+            best_t = t1 + t2;
+            best = BangBangProfile{true, -a_lo, t1, a_hi, t2};
+          }
         }
       }
     }
   }
   return best;
+}
+
+//! Minimum time (s) to go from (x0, v0) to (xf, vf) under -a_lo <= a <= a_hi. Returns +inf only
+//! if a bound is not positive.
+inline double bang_bang_min_time(double x0, double v0, double xf, double vf, double a_lo,
+                                 double a_hi) noexcept {
+  const BangBangProfile p = bang_bang_profile(x0, v0, xf, vf, a_lo, a_hi);
+  return p.feasible ? p.total() : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace sbmpo
