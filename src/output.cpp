@@ -211,6 +211,9 @@ std::string make_temp_beside(const std::string& base) {
 }
 
 void commit_temp(const std::string& tmp, const std::string& path) {
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::chmod(tmp.c_str(), 0666 & ~mask);  // mkstemp made it 0600
   const int fd = ::open(tmp.c_str(), O_RDONLY);
   if (fd < 0 || ::fsync(fd) != 0) {
     const int e = errno;

@@ -103,7 +103,7 @@ struct PlannerDefaults {
   static constexpr int max_iterations = 200000;
   static constexpr int max_nodes = 300000;          //!< ~190 B per node plus the grid: ~100 MB
   static constexpr double time_budget_s = 60.0;          //!< wall clock; 0 = none
-  static constexpr double heuristic_weight = 1.0;
+  static constexpr double heuristic_weight = 3.0;   //!< weighted A*: cost within 3x the optimum
   static constexpr bool imminent_collision = true;       //!< eq. (10) speed limit near obstacles
   static constexpr double clearance_m = 0.5;             //!< margin added around every obstacle
   static constexpr bool goal_check_on_generation = true; //!< stop when a generated vertex is in the goal
