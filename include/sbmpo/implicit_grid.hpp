@@ -4,13 +4,14 @@
 //!
 //! A cell is the integer vector floor(x[index_j] / resolution_j) over the keyed dimensions j.
 //! The table uses open addressing with linear probing at a load factor of at most 1/2. Each slot
-//! holds the 64-bit hash, the vertex index and an epoch stamp, so clear() is O(1); the cell's
-//! integer coordinates sit in a parallel flat array and are compared only on a hash match.
-//! All memory is taken by reserve(); find() and assign() never allocate.
+//! is 16 bytes: the 64-bit hash, the vertex index and an epoch stamp, so clear() is O(1). The
+//! table does not store the cell coordinates: on a hash match the caller's `key_of(node)`
+//! recomputes the occupant's key from its state and the coordinates are compared, so hash
+//! collisions never merge two cells. All memory is taken by reserve(); find() and assign()
+//! never allocate.
 
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <vector>
 
 #include "sbmpo/params.hpp"
@@ -42,11 +43,7 @@ class ImplicitGrid {
     while (slots < 2 * max_cells) slots <<= 1;
     if (slots != slots_.size()) {
       slots_.assign(slots, Slot{0, kNone, 0});
-      coords_.assign(slots * static_cast<std::size_t>(dims_), 0);
       epoch_ = 1;
-    } else if (coords_.size() != slots * static_cast<std::size_t>(dims_)) {
-      coords_.assign(slots * static_cast<std::size_t>(dims_), 0);
-      clear();
     } else {
       clear();
     }
@@ -77,11 +74,14 @@ class ImplicitGrid {
     k.dims = dims_;
     std::uint64_t h = 0x84222325CBF29CE4ull;
     for (int j = 0; j < dims_; ++j) {
-      double v = std::floor(static_cast<double>(x[index_[j]]) * inv_res_[j]);
+      double v = static_cast<double>(x[index_[j]]) * inv_res_[j];
       // Clamp to the int32 range (NaN maps to the lowest cell); keeps the key well defined.
       if (!(v > -2147483647.0)) v = -2147483647.0;
-      if (v > 2147483647.0) v = 2147483647.0;
-      k.c[j] = static_cast<std::int32_t>(v);
+      if (v > 2147483646.0) v = 2147483646.0;
+      // floor without a libm call: truncate, then step down for negative non-integers
+      std::int32_t c = static_cast<std::int32_t>(v);
+      if (static_cast<double>(c) > v) --c;
+      k.c[j] = c;
       h ^= static_cast<std::uint32_t>(k.c[j]);
       h *= 0x100000001B3ull;
       h ^= h >> 29;
@@ -93,20 +93,23 @@ class ImplicitGrid {
     return k;
   }
 
-  //! The vertex stored for cell k, or kNone.
-  std::uint32_t find(const CellKey& k) const noexcept {
+  //! The vertex stored for cell k, or kNone. `key_of(node)` must return the CellKey of a
+  //! stored vertex (it is called only on a hash match).
+  template <class KeyOf>
+  std::uint32_t find(const CellKey& k, const KeyOf& key_of) const noexcept {
     std::size_t i = k.hash & mask_;
     for (;;) {
       const Slot& s = slots_[i];
       if (s.epoch != epoch_) return kNone;
-      if (s.hash == k.hash && same_coords(i, k)) return s.node;
+      if (s.hash == k.hash && same_coords(key_of(s.node), k)) return s.node;
       i = (i + 1) & mask_;
     }
   }
 
   //! Store `node` as the occupant of cell k, replacing any previous occupant.
   //! Returns false when the table already holds max_cells cells and k is new.
-  bool assign(const CellKey& k, std::uint32_t node) noexcept {
+  template <class KeyOf>
+  bool assign(const CellKey& k, std::uint32_t node, const KeyOf& key_of) noexcept {
     std::size_t i = k.hash & mask_;
     for (;;) {
       Slot& s = slots_[i];
@@ -115,12 +118,10 @@ class ImplicitGrid {
         s.epoch = epoch_;
         s.hash = k.hash;
         s.node = node;
-        std::memcpy(&coords_[i * static_cast<std::size_t>(dims_)], k.c,
-                    sizeof(std::int32_t) * static_cast<std::size_t>(dims_));
         ++size_;
         return true;
       }
-      if (s.hash == k.hash && same_coords(i, k)) {
+      if (s.hash == k.hash && same_coords(key_of(s.node), k)) {
         s.node = node;
         return true;
       }
@@ -128,21 +129,20 @@ class ImplicitGrid {
     }
   }
 
+
  private:
   struct Slot {
     std::uint64_t hash;
     std::uint32_t node;
     std::uint32_t epoch;
   };
-  bool same_coords(std::size_t slot, const CellKey& k) const noexcept {
-    const std::int32_t* c = &coords_[slot * static_cast<std::size_t>(dims_)];
+  bool same_coords(const CellKey& a, const CellKey& k) const noexcept {
     for (int j = 0; j < dims_; ++j)
-      if (c[j] != k.c[j]) return false;
+      if (a.c[j] != k.c[j]) return false;
     return true;
   }
 
   std::vector<Slot> slots_;
-  std::vector<std::int32_t> coords_;
   std::size_t mask_ = 0, size_ = 0, max_cells_ = 0;
   std::uint32_t epoch_ = 1;
   int dims_ = 0;

@@ -151,7 +151,8 @@ class Planner {
     root.depth = 0;
     root.closed = false;
     root.superseded = false;
-    grid_.assign(grid_.key(start), count);
+    const auto key_of = [this](std::uint32_t id) noexcept { return grid_.key(pool_[id].x); };
+    grid_.assign(grid_.key(start), count, key_of);
     open_.push({w * root.h, root.h, count});
     ++count;
 
@@ -216,7 +217,7 @@ class Planner {
         }
         const double g = parent.g + cost_(parent.x, u, next, dt);
         const CellKey key = grid_.key(next);
-        const std::uint32_t occupant = grid_.find(key);
+        const std::uint32_t occupant = grid_.find(key, key_of);
         if (occupant != ImplicitGrid::kNone) {
           if (!(g < pool_[occupant].g)) continue;  // not cheaper: keep the occupant
         }
@@ -237,7 +238,7 @@ class Planner {
         child.depth = pool_[top.node].depth + 1;
         child.closed = false;
         child.superseded = false;
-        grid_.assign(key, count);
+        grid_.assign(key, count, key_of);
         open_.push({g + w * child.h, child.h, count});
         if (child.h < pool_[best].h) best = count;
         const std::uint32_t id = count++;

@@ -22,16 +22,19 @@ TEST(ImplicitGrid, MatchesLinearScan) {
     std::uint32_t node;
   };
   std::vector<Entry> brute;
+  std::vector<std::array<double, 7>> states;  // the "vertex pool": key_of recomputes from it
+  const auto key_of = [&](std::uint32_t node) { return g.key(states[node]); };
   for (std::uint32_t n = 0; n < 4000; ++n) {
     std::array<double, 7> x{};
     for (auto& v : x) v = std::floor(-3 + 6 * rng.uniform01()) * 0.37 + 0.01 * rng.uniform01();
+    states.push_back(x);
     const sbmpo::CellKey k = g.key(x);
     std::array<long, D> cell;
     for (int j = 0; j < D; ++j) cell[j] = static_cast<long>(std::floor(x[idx[j]] / res[j]));
     for (int j = 0; j < D; ++j) ASSERT_EQ(k.c[j], cell[j]);
     // lookup before insert agrees with the scan
     auto it = std::find_if(brute.begin(), brute.end(), [&](const Entry& e) { return e.cell == cell; });
-    const std::uint32_t found = g.find(k);
+    const std::uint32_t found = g.find(k, key_of);
     if (it == brute.end()) {
       ASSERT_EQ(found, sbmpo::ImplicitGrid::kNone);
       brute.push_back({cell, n});
@@ -40,7 +43,7 @@ TEST(ImplicitGrid, MatchesLinearScan) {
       if (rng() % 2) it->node = n;  // replace the occupant sometimes
       else continue;
     }
-    ASSERT_TRUE(g.assign(k, n));
+    ASSERT_TRUE(g.assign(k, n, key_of));
   }
   EXPECT_EQ(g.size(), brute.size());
   for (const auto& e : brute) {
@@ -49,11 +52,11 @@ TEST(ImplicitGrid, MatchesLinearScan) {
     std::array<double, 7> x{};
     for (int j = 0; j < D; ++j) x[idx[j]] = (static_cast<double>(e.cell[j]) + 0.5) * res[j];
     k = g.key(x);
-    EXPECT_EQ(g.find(k), e.node);
+    EXPECT_EQ(g.find(k, key_of), e.node);
   }
   g.clear();
   EXPECT_EQ(g.size(), 0u);
-  EXPECT_EQ(g.find(g.key(std::array<double, 7>{})), sbmpo::ImplicitGrid::kNone);
+  EXPECT_EQ(g.find(g.key(std::array<double, 7>{}), key_of), sbmpo::ImplicitGrid::kNone);
 }
 
 TEST(ImplicitGrid, RejectsBadConfigurationAndRespectsCapacity) {
@@ -64,12 +67,23 @@ TEST(ImplicitGrid, RejectsBadConfigurationAndRespectsCapacity) {
   EXPECT_FALSE(g.reserve(0, idx, bad, 10));
   const double res[2] = {1.0, 1.0};
   ASSERT_TRUE(g.reserve(2, idx, res, 3));
-  for (int i = 0; i < 3; ++i) EXPECT_TRUE(g.assign(g.key(std::array<double, 2>{double(i), 0}), i));
-  EXPECT_FALSE(g.assign(g.key(std::array<double, 2>{9.0, 0}), 9));
-  EXPECT_TRUE(g.assign(g.key(std::array<double, 2>{1.5, 0.2}), 7));  // existing cell: replace
-  EXPECT_EQ(g.find(g.key(std::array<double, 2>{1.0, 0.0})), 7u);
+  std::array<std::array<double, 2>, 10> st{};
+  const auto key_of = [&](std::uint32_t node) { return g.key(st[node]); };
+  for (int i = 0; i < 3; ++i) {
+    st[i] = {double(i), 0};
+    EXPECT_TRUE(g.assign(g.key(st[i]), i, key_of));
+  }
+  st[9] = {9.0, 0};
+  EXPECT_FALSE(g.assign(g.key(st[9]), 9, key_of));
+  st[7] = {1.5, 0.2};
+  EXPECT_TRUE(g.assign(g.key(st[7]), 7, key_of));  // existing cell: replace
+  EXPECT_EQ(g.find(g.key(std::array<double, 2>{1.0, 0.0}), key_of), 7u);
   // NaN and huge values map to a defined cell and do not crash
-  EXPECT_EQ(g.find(g.key(std::array<double, 2>{NAN, 1e300})), sbmpo::ImplicitGrid::kNone);
+  EXPECT_EQ(g.find(g.key(std::array<double, 2>{NAN, 1e300}), key_of), sbmpo::ImplicitGrid::kNone);
+  // negative non-integers floor downwards
+  EXPECT_EQ(g.key(std::array<double, 2>{-0.5, -1.0}).c[0], -1);
+  EXPECT_EQ(g.key(std::array<double, 2>{-0.5, -1.0}).c[1], -1);
+  EXPECT_EQ(g.key(std::array<double, 2>{0.999, 2.0}).c[0], 0);
 }
 
 TEST(OpenList, PopsInSortedOrder) {
