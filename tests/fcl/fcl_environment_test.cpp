@@ -2,28 +2,27 @@
 // the broad phase + exact tests with a brute-force pure-FCL check on random edges.
 #include "sbmpo/spacecraft/fcl_environment.hpp"
 
-#include <gtest/gtest.h>
-
-#include <ctime>
-#include <thread>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
+#include <gtest/gtest.h>
 
 namespace {
 
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
 using sbmpo::spacecraft::FclEnvironment;
 using sbmpo::spacecraft::FclEnvironmentOptions;
 using sbmpo::spacecraft::State;
 using sbmpo::spacecraft::TriangleMesh;
-using Eigen::Quaterniond;
-using Eigen::Vector3d;
 
 const double kPi = std::acos(-1.0);
 
@@ -40,8 +39,12 @@ State make_state(const Vector3d& r, const Vector3d& v = Vector3d::Zero(),
   return x;
 }
 
-Quaterniond about_z(double deg) { return Quaterniond(Eigen::AngleAxisd(deg * kPi / 180.0, Vector3d::UnitZ())); }
-Quaterniond about_y(double deg) { return Quaterniond(Eigen::AngleAxisd(deg * kPi / 180.0, Vector3d::UnitY())); }
+Quaterniond about_z(double deg) {
+  return Quaterniond(Eigen::AngleAxisd(deg * kPi / 180.0, Vector3d::UnitZ()));
+}
+Quaterniond about_y(double deg) {
+  return Quaterniond(Eigen::AngleAxisd(deg * kPi / 180.0, Vector3d::UnitY()));
+}
 
 // A 1 m cube at the origin reaches x = 0.5 aligned and x = 0.7071 when turned 45 deg about z.
 // Each obstacle below has its near surface at x = 0.6: the aligned box misses, the turned hits.
@@ -93,14 +96,17 @@ TEST(FclEnvironment, CylinderHitMissAttitudeAndAxisIsLocalZ) {
 TEST(FclEnvironment, MeshHitMissAttitudeAndScale) {
   for (const char* file : {"/cube_binary.stl", "/cube.obj"}) {
     FclEnvironment env;  // the unit cube scaled to 1.2 m, face at x = 0.6
-    ASSERT_EQ(env.add_mesh(data_dir() + file, Vector3d(1.2, 0, 0), Quaterniond::Identity(), 1.2), "");
+    ASSERT_EQ(env.add_mesh(data_dir() + file, Vector3d(1.2, 0, 0), Quaterniond::Identity(), 1.2),
+              "");
     EXPECT_TRUE(env.state_valid(make_state(Vector3d::Zero()))) << file;
-    EXPECT_FALSE(env.state_valid(make_state(Vector3d::Zero(), Vector3d::Zero(), about_z(45)))) << file;
+    EXPECT_FALSE(env.state_valid(make_state(Vector3d::Zero(), Vector3d::Zero(), about_z(45))))
+        << file;
     EXPECT_FALSE(env.state_valid(make_state(Vector3d(0.15, 0, 0)))) << file;
   }
   // The mesh's own attitude: the cube turned 45 deg about z reaches x = 1.2 - 0.6 * 1.414.
   FclEnvironment env;
-  ASSERT_EQ(env.add_mesh(data_dir() + "/cube_binary.stl", Vector3d(1.2, 0, 0), about_z(45), 1.2), "");
+  ASSERT_EQ(env.add_mesh(data_dir() + "/cube_binary.stl", Vector3d(1.2, 0, 0), about_z(45), 1.2),
+            "");
   EXPECT_FALSE(env.state_valid(make_state(Vector3d::Zero())));
   EXPECT_TRUE(env.state_valid(make_state(Vector3d(-0.2, 0, 0))));
   // Loader errors come back from add_mesh, nothing is added.
@@ -130,7 +136,9 @@ TEST(FclEnvironment, ClearanceMargin) {
       ASSERT_EQ(e.add_cylinder(Vector3d(1.1, 0, 0), 0.5, 4.0), "");
     }
     if (kind == 2) {
-      ASSERT_EQ(e.add_mesh(data_dir() + "/cube.obj", Vector3d(1.2, 0, 0), Quaterniond::Identity(), 1.2), "");
+      ASSERT_EQ(
+          e.add_mesh(data_dir() + "/cube.obj", Vector3d(1.2, 0, 0), Quaterniond::Identity(), 1.2),
+          "");
     }
     o.clearance_margin_m = 0.09;
     ASSERT_EQ(e.set_options(o), "");
@@ -352,11 +360,13 @@ TEST(FclEnvironment, AgreesWithBruteForceFclOnRandomEdges) {
       const double thick = (i % 8 == 1) ? 0.01 : 0.1 + std::abs(u(rng));
       const Vector3d sz(thick, 0.1 + 2 * std::abs(u(rng)), 0.1 + std::abs(u(rng)));
       ASSERT_EQ(env.add_box(c, sz, q), "");
-      field.shapes.push_back({std::make_shared<fcl::Boxd>(sz.x(), sz.y(), sz.z()), tf, 0.5 * sz.norm()});
+      field.shapes.push_back(
+          {std::make_shared<fcl::Boxd>(sz.x(), sz.y(), sz.z()), tf, 0.5 * sz.norm()});
     } else if (kind == 2) {
       const double r = 0.1 + 0.5 * std::abs(u(rng)), len = 0.2 + 2 * std::abs(u(rng));
       ASSERT_EQ(env.add_cylinder(c, r, len, q), "");
-      field.shapes.push_back({std::make_shared<fcl::Cylinderd>(r, len), tf, std::hypot(r, len / 2)});
+      field.shapes.push_back(
+          {std::make_shared<fcl::Cylinderd>(r, len), tf, std::hypot(r, len / 2)});
     } else {
       const double scale = 0.5 + std::abs(u(rng));
       ASSERT_EQ(env.add_mesh(cube, c, q, scale), "");
@@ -378,27 +388,31 @@ TEST(FclEnvironment, AgreesWithBruteForceFclOnRandomEdges) {
     const Vector3d v0(u(rng), u(rng), u(rng));
     const Vector3d v1 = v0 + 0.3 * Vector3d(u(rng), u(rng), u(rng));
     const Vector3d p1 = p0 + 0.5 * dt * (v0 + v1);
-    const Quaterniond q0 = Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng))).normalized();
-    const Quaterniond q1 = q0 * Quaterniond(Eigen::AngleAxisd(0.8 * u(rng), Vector3d(u(rng), u(rng), u(rng)).normalized()));
+    const Quaterniond q0 =
+        Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng))).normalized();
+    const Quaterniond q1 = q0 * Quaterniond(Eigen::AngleAxisd(
+                                    0.8 * u(rng), Vector3d(u(rng), u(rng), u(rng)).normalized()));
     const State a = make_state(p0, v0, q0), b = make_state(p1, v1, q1);
     if (!env.state_valid(a)) continue;  // the planner only expands valid states
     ++total;
     const bool ok = env.edge_valid(a, b, dt);
     rejected += ok ? 0 : 1;
-    const bool must_reject =
-        brute_force_hits(field, o.spacecraft_size_m, a, b, dt, margin - tol, (margin - tol) / std::sqrt(3.0), tol);
+    const bool must_reject = brute_force_hits(field, o.spacecraft_size_m, a, b, dt, margin - tol,
+                                              (margin - tol) / std::sqrt(3.0), tol);
     if (must_reject) {
       EXPECT_FALSE(ok) << "edge " << e << " accepted with a violation of margin - tol";
     }
     if (!ok) {
-      EXPECT_TRUE(brute_force_hits(field, o.spacecraft_size_m, a, b, dt, margin + tol, margin + tol, tol / 2))
+      EXPECT_TRUE(brute_force_hits(field, o.spacecraft_size_m, a, b, dt, margin + tol, margin + tol,
+                                   tol / 2))
           << "edge " << e << " rejected without a witness";
     }
     const bool bf = brute_force_hits(field, o.spacecraft_size_m, a, b, dt, margin, margin, tol / 2);
     exact_agree += (bf == !ok) ? 1 : 0;
   }
-  std::printf("random edges: %d checked, %d rejected, %d agree exactly with brute force at the margin\n",
-              total, rejected, exact_agree);
+  std::printf(
+      "random edges: %d checked, %d rejected, %d agree exactly with brute force at the margin\n",
+      total, rejected, exact_agree);
   EXPECT_GT(total, 1000);
   EXPECT_GT(rejected, total / 10);  // the field is cluttered enough to be a real test
   EXPECT_LT(rejected, total - total / 10);
@@ -411,7 +425,8 @@ TEST(FclEnvironment, ConcurrentConstCallsAgree) {
   ASSERT_EQ(env.add_sphere(Vector3d(3, 0, 0), 1.0), "");
   ASSERT_EQ(env.add_box(Vector3d(0, 3, 0), Vector3d(1, 2, 1), about_z(30)), "");
   ASSERT_EQ(env.add_cylinder(Vector3d(0, 0, 3), 0.5, 2.0, about_y(40)), "");
-  ASSERT_EQ(env.add_mesh(data_dir() + "/cube_binary.stl", Vector3d(-3, 0, 0), about_z(10), 1.5), "");
+  ASSERT_EQ(env.add_mesh(data_dir() + "/cube_binary.stl", Vector3d(-3, 0, 0), about_z(10), 1.5),
+            "");
   std::mt19937 rng(99);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<State> from, to;
@@ -447,7 +462,9 @@ TEST(FclEnvironment, EdgeValidTiming) {
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     FclEnvironment env;
     for (int i = 0; i < n; ++i) {
-      ASSERT_EQ(env.add_sphere(Vector3d(100 * u(rng), 100 * u(rng), 100 * u(rng)), 5 + 10 * std::abs(u(rng))), "");
+      ASSERT_EQ(env.add_sphere(Vector3d(100 * u(rng), 100 * u(rng), 100 * u(rng)),
+                               5 + 10 * std::abs(u(rng))),
+                "");
     }
     FclEnvironmentOptions o;
     o.clearance_margin_m = 0.5;
@@ -456,7 +473,8 @@ TEST(FclEnvironment, EdgeValidTiming) {
     std::vector<State> from, to;
     for (int k = 0; k < 4096; ++k) {
       const Vector3d p(110 * u(rng), 110 * u(rng), 110 * u(rng)), v(u(rng), u(rng), u(rng));
-      const Quaterniond q = Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng))).normalized();
+      const Quaterniond q =
+          Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng))).normalized();
       from.push_back(make_state(p, 0.3 * v, q));
       to.push_back(make_state(p + 3 * 0.3 * v, 0.3 * v, q * about_z(5)));
     }
@@ -464,11 +482,12 @@ TEST(FclEnvironment, EdgeValidTiming) {
     const int reps = 100;
     const double t0 = thread_cpu_ns();  // CPU time: the machine may be shared
     for (int r = 0; r < reps; ++r) {
-      for (std::size_t k = 0; k < from.size(); ++k) valid += env.edge_valid(from[k], to[k], 3.0) ? 1 : 0;
+      for (std::size_t k = 0; k < from.size(); ++k)
+        valid += env.edge_valid(from[k], to[k], 3.0) ? 1 : 0;
     }
     const double ns = (thread_cpu_ns() - t0) / (reps * from.size());
-    std::printf("edge_valid, %2d spheres (margin 0.5 m, eq. 10 on): %.1f ns/call, %.1f%% valid\n", n, ns,
-                100.0 * valid / (reps * from.size()));
+    std::printf("edge_valid, %2d spheres (margin 0.5 m, eq. 10 on): %.1f ns/call, %.1f%% valid\n",
+                n, ns, 100.0 * valid / (reps * from.size()));
     EXPECT_LT(ns, 20000.0);
   }
 }

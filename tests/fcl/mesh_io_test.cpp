@@ -1,16 +1,15 @@
 // Mesh loading: ASCII STL, binary STL, OBJ, and the error strings for bad input.
 #include "sbmpo/spacecraft/mesh_io.hpp"
 
-#include <Eigen/Geometry>
-#include <gtest/gtest.h>
-
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
 
+#include <gtest/gtest.h>
 #include <unistd.h>
+#include <Eigen/Geometry>
 
 namespace {
 
@@ -144,8 +143,9 @@ TEST(MeshIo, GarbageFiles) {
   }
   // Text that starts like ASCII STL but goes wrong names the line.
   TriangleMesh m;
-  const std::string err = parse_stl(
-      "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\n", "bad.stl", m);
+  const std::string err =
+      parse_stl("solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\n",
+                "bad.stl", m);
   EXPECT_NE(err.find("bad.stl"), std::string::npos) << err;
   EXPECT_NE(err.find("line 6"), std::string::npos) << err;
   EXPECT_NE(err.find("'vertex'"), std::string::npos) << err;
@@ -182,8 +182,10 @@ TEST(MeshIo, TruncatedAndMutatedInputsNeverCrash) {
   for (std::size_t n = 0; n < bin.size(); ++n) {
     EXPECT_FALSE(parse_stl(std::string_view(bin).substr(0, n), "t", m).empty()) << n;
   }
-  for (std::size_t n = 0; n < asc.size(); ++n) (void)parse_stl(std::string_view(asc).substr(0, n), "t", m);
-  for (std::size_t n = 0; n < obj.size(); ++n) (void)parse_obj(std::string_view(obj).substr(0, n), "t", m);
+  for (std::size_t n = 0; n < asc.size(); ++n)
+    (void)parse_stl(std::string_view(asc).substr(0, n), "t", m);
+  for (std::size_t n = 0; n < obj.size(); ++n)
+    (void)parse_obj(std::string_view(obj).substr(0, n), "t", m);
   std::mt19937 rng(7);
   for (int trial = 0; trial < 300; ++trial) {
     for (const std::string* src : {&bin, &asc, &obj}) {

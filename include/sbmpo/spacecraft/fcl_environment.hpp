@@ -65,11 +65,12 @@
 //! ### Imminent collision (eq. 10)
 //! With `imminent_collision_decel_mps2` = a > 0, `edge_valid` also rejects an end state whose
 //! velocity component toward its nearest obstacle exceeds sqrt(2 a d) (see
-//! imminent_collision.hpp). d is `nearest_obstacle(state)`: exact box-sphere distance for
+//! imminent_collision.hpp). d is `nearest_obstacle_box(state, dir)`: exact box-sphere distance for
 //! spheres; for boxes and cylinders the centre-to-surface distance minus the box's extent along
 //! that direction (a lower bound of the box distance, exact for face-on contact); for meshes the
-//! centre-to-surface distance minus the half diagonal. `state_valid` never applies eq. (10), so a
-//! start state is judged by its geometry only. a <= 0 turns it off.
+//! centre-to-surface distance minus the half diagonal (`nearest_obstacle_box(state, dir)`).
+//! `state_valid` never applies eq. (10), so a start state is judged by its geometry only. a <= 0
+//! turns it off.
 //!
 //! ### Threads and allocation
 //! After the obstacles are added the object is read-only: every const member can be called
@@ -88,8 +89,6 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -97,6 +96,8 @@
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "sbmpo/spacecraft/imminent_collision.hpp"
 #include "sbmpo/spacecraft/mesh_io.hpp"
@@ -350,8 +351,8 @@ class FclEnvironment {
       s.half = 0.5 * size_m;
       s.local_center.setZero();
       return add_shape("add_box", std::move(s),
-                       std::make_shared<fcl::Boxd>(size_m.x(), size_m.y(), size_m.z()),
-                       center_T_m, attitude_OT, (0.5 * size_m).norm());
+                       std::make_shared<fcl::Boxd>(size_m.x(), size_m.y(), size_m.z()), center_T_m,
+                       attitude_OT, (0.5 * size_m).norm());
     } catch (...) {
       return "add_box: out of memory";
     }
@@ -541,7 +542,7 @@ class FclEnvironment {
     }
     if (all_far) return true;
     Eigen::Vector3d dir;
-    const double d = nearest_obstacle(x, dir);
+    const double d = nearest_obstacle_box(x, dir);
     return !violates_imminent_collision(v, dir, d, a);
   }
 
@@ -578,7 +579,7 @@ class FclEnvironment {
   //! exact for spheres, centre distance minus the box's extent toward the obstacle for boxes
   //! and cylinders, centre distance minus the half diagonal for meshes. Every value is a lower
   //! bound of the true box-obstacle distance.
-  double nearest_obstacle(const State& x, Eigen::Vector3d& direction_T) const {
+  double nearest_obstacle_box(const State& x, Eigen::Vector3d& direction_T) const {
     double best = std::numeric_limits<double>::infinity();
     direction_T.setZero();
     Eigen::Quaterniond q;
@@ -615,11 +616,11 @@ class FclEnvironment {
  private:
   struct Shape {
     ObstacleKind kind = ObstacleKind::kBox;
-    Eigen::Vector3d position = Eigen::Vector3d::Zero();     // obstacle origin, target frame
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();      // obstacle origin, target frame
     Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // obstacle -> target
     Eigen::Vector3d half = Eigen::Vector3d::Zero();  // box: half sizes; cylinder (r, r, L/2);
                                                      // mesh: half sizes of its local AABB
-    Eigen::Vector3d local_center = Eigen::Vector3d::Zero();  // mesh AABB centre, obstacle frame
+    Eigen::Vector3d local_center = Eigen::Vector3d::Zero();     // mesh AABB centre, obstacle frame
     detail::fcl_env::Ball bound{Eigen::Vector3d::Zero(), 0.0};  // bounding sphere, target frame
     std::shared_ptr<const fcl::CollisionGeometryd> geometry;
   };
@@ -683,12 +684,20 @@ class FclEnvironment {
       tf_probe.translation() = p_T;
       fcl::DistanceRequestd req(true);
       fcl::DistanceResultd res;
-      fcl::distance(s.geometry.get(), obstacle_tf(s), &probe, tf_probe, req, res);
+      const fcl::Transform3d tf = obstacle_tf(s);
+      fcl::distance(s.geometry.get(), tf, &probe, tf_probe, req, res);
       if (!(res.min_distance > 0.0)) return 0.0;
-      const Eigen::Vector3d off = res.nearest_points[0] - p_T;
+      const double dist = res.min_distance + kProbe;
+      // FCL 0.7 reports this nearest point in the mesh's frame; other releases use the world
+      // frame. Take whichever reading lies at the reported distance from the point.
+      const Eigen::Vector3d off_local = tf * res.nearest_points[0] - p_T;
+      const Eigen::Vector3d off_world = res.nearest_points[0] - p_T;
+      const Eigen::Vector3d& off =
+          std::abs(off_local.norm() - dist) <= std::abs(off_world.norm() - dist) ? off_local
+                                                                                 : off_world;
       const double n = off.norm();
       if (n > 0.0) dir_T = off / n;
-      return res.min_distance + kProbe;
+      return dist;
     } catch (...) {
       return 0.0;
     }
@@ -703,20 +712,21 @@ class FclEnvironment {
 
   //! Lower bound of the Euclidean clearance between the box at `pose` and shape `s`, from the
   //! box's bounding sphere and an analytic point distance (meshes: their local bounding box).
-  double shape_clearance_lower_bound(const Shape& s, const detail::fcl_env::Pose& pose) const
-      noexcept {
+  double shape_clearance_lower_bound(const Shape& s,
+                                     const detail::fcl_env::Pose& pose) const noexcept {
     const Eigen::Vector3d x = s.rotation.transpose() * (pose.p - s.position) - s.local_center;
     Eigen::Vector3d off;
-    const double dist = s.kind == ObstacleKind::kCylinder
-                            ? detail::fcl_env::point_cylinder_distance(x, s.half.x(), s.half.z(), off)
-                            : detail::fcl_env::point_box_distance(x, s.half, off);
+    const double dist =
+        s.kind == ObstacleKind::kCylinder
+            ? detail::fcl_env::point_cylinder_distance(x, s.half.x(), s.half.z(), off)
+            : detail::fcl_env::point_box_distance(x, s.half, off);
     return dist - rho_;
   }
 
   //! True when the box at `pose`, inflated by margin + extra_m on every side, does not touch
   //! `s`: then the real box keeps a Euclidean clearance >= margin + extra_m.
-  bool shape_pose_free(const Shape& s, const detail::fcl_env::Pose& pose, double extra_m) const
-      noexcept {
+  bool shape_pose_free(const Shape& s, const detail::fcl_env::Pose& pose,
+                       double extra_m) const noexcept {
     const double need = options_.clearance_margin_m + extra_m;
     if (shape_clearance_lower_bound(s, pose) >= need) return true;
     try {
@@ -768,10 +778,10 @@ class FclEnvironment {
       const double sc = 0.5 * (sp.s0 + sp.s1);
       const double e = 0.5 * motion * (sp.s1 - sp.s0);  // max motion from the middle pose
       const detail::fcl_env::Pose pose = path.pose(sc);
-      if (shape_pose_free(s, pose, e)) continue;    // the whole span keeps the margin
-      if (!(e > 0.0)) return false;                 // a single pose, and it violates
+      if (shape_pose_free(s, pose, e)) continue;         // the whole span keeps the margin
+      if (!(e > 0.0)) return false;                      // a single pose, and it violates
       if (!shape_pose_free(s, pose, 0.0)) return false;  // witness: this pose violates
-      if (e <= tol) continue;                       // clearance >= margin - e on this span
+      if (e <= tol) continue;                            // clearance >= margin - e on this span
       if (sp.depth >= kMaxDepth) return false;
       stack[top++] = {sc, sp.s1, sp.depth + 1};
       stack[top++] = {sp.s0, sc, sp.depth + 1};

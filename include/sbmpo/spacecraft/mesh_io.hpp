@@ -127,8 +127,7 @@ inline std::string parse_stl_ascii(std::string_view text, const std::string& nam
                                    TriangleMesh& mesh) {
   Tokenizer tok(text);
   const auto fail = [&](const std::string& what) {
-    return prefix(name) + "malformed ASCII STL at line " + std::to_string(tok.line()) + ": " +
-           what;
+    return prefix(name) + "malformed ASCII STL at line " + std::to_string(tok.line()) + ": " + what;
   };
   const auto expect = [&](std::string_view want, std::string& err) {
     const std::string_view t = tok.next();
@@ -232,11 +231,11 @@ inline long long obj_vertex_ref(std::string_view token, std::size_t n_vertices) 
 
 inline bool obj_ignored_statement(std::string_view kw) noexcept {
   static constexpr std::string_view kIgnored[] = {
-      "vt",     "vn",   "vp",    "g",     "o",      "s",        "usemtl",     "mtllib",
-      "l",      "p",    "cstype", "deg",  "bmat",   "step",     "curv",       "curv2",
-      "surf",   "parm", "trim",  "hole",  "scrv",   "sp",       "end",        "con",
-      "mg",     "lod",  "maplib", "usemap", "bevel", "c_interp", "d_interp", "trace_obj",
-      "shadow_obj", "ctech", "stech", "call", "csh"};
+      "vt",         "vn",    "vp",     "g",      "o",     "s",        "usemtl",   "mtllib",
+      "l",          "p",     "cstype", "deg",    "bmat",  "step",     "curv",     "curv2",
+      "surf",       "parm",  "trim",   "hole",   "scrv",  "sp",       "end",      "con",
+      "mg",         "lod",   "maplib", "usemap", "bevel", "c_interp", "d_interp", "trace_obj",
+      "shadow_obj", "ctech", "stech",  "call",   "csh"};
   for (std::string_view k : kIgnored) {
     if (kw == k) return true;
   }
@@ -320,8 +319,8 @@ inline std::string lower_extension(const std::string& path) {
     if (bytes.empty()) return io::prefix(name) + "is empty";
     const bool binary_size_ok =
         bytes.size() >= 84 &&
-        84 + 50 * static_cast<std::uint64_t>(io::read_le32(
-                      reinterpret_cast<const unsigned char*>(bytes.data()) + 80)) ==
+        84 + 50 * static_cast<std::uint64_t>(
+                      io::read_le32(reinterpret_cast<const unsigned char*>(bytes.data()) + 80)) ==
             bytes.size();
     std::size_t first = 0;
     while (first < bytes.size() && io::is_space(bytes[first])) ++first;
