@@ -97,36 +97,44 @@ class ImplicitGrid {
   //! stored vertex (it is called only on a hash match).
   template <class KeyOf>
   std::uint32_t find(const CellKey& k, const KeyOf& key_of) const noexcept {
+    return occupant(probe(k, key_of));
+  }
+
+  //! One probe for both lookup and insertion: the slot holding cell k, or the empty slot where
+  //! it would go. Read it with occupant(); fill or overwrite it with set().
+  template <class KeyOf>
+  std::size_t probe(const CellKey& k, const KeyOf& key_of) const noexcept {
     std::size_t i = k.hash & mask_;
     for (;;) {
       const Slot& s = slots_[i];
-      if (s.epoch != epoch_) return kNone;
-      if (s.hash == k.hash && same_coords(key_of(s.node), k)) return s.node;
+      if (s.epoch != epoch_) return i;
+      if (s.hash == k.hash && same_coords(key_of(s.node), k)) return i;
       i = (i + 1) & mask_;
     }
+  }
+  //! The vertex in a probed slot, or kNone when the slot is empty.
+  std::uint32_t occupant(std::size_t slot) const noexcept {
+    return slots_[slot].epoch == epoch_ ? slots_[slot].node : kNone;
+  }
+  //! Put `node` into a slot returned by probe(k) (no other insertion may come in between).
+  //! Returns false when the slot is empty and the table already holds max_cells cells.
+  bool set(std::size_t slot, const CellKey& k, std::uint32_t node) noexcept {
+    Slot& s = slots_[slot];
+    if (s.epoch != epoch_) {
+      if (size_ >= max_cells_) return false;
+      s.epoch = epoch_;
+      s.hash = k.hash;
+      ++size_;
+    }
+    s.node = node;
+    return true;
   }
 
   //! Store `node` as the occupant of cell k, replacing any previous occupant.
   //! Returns false when the table already holds max_cells cells and k is new.
   template <class KeyOf>
   bool assign(const CellKey& k, std::uint32_t node, const KeyOf& key_of) noexcept {
-    std::size_t i = k.hash & mask_;
-    for (;;) {
-      Slot& s = slots_[i];
-      if (s.epoch != epoch_) {
-        if (size_ >= max_cells_) return false;
-        s.epoch = epoch_;
-        s.hash = k.hash;
-        s.node = node;
-        ++size_;
-        return true;
-      }
-      if (s.hash == k.hash && same_coords(key_of(s.node), k)) {
-        s.node = node;
-        return true;
-      }
-      i = (i + 1) & mask_;
-    }
+    return set(probe(k, key_of), k, node);
   }
 
 

@@ -217,7 +217,8 @@ class Planner {
         }
         const double g = parent.g + cost_(parent.x, u, next, dt);
         const CellKey key = grid_.key(next);
-        const std::uint32_t occupant = grid_.find(key, key_of);
+        const std::size_t slot = grid_.probe(key, key_of);
+        const std::uint32_t occupant = grid_.occupant(slot);
         if (occupant != ImplicitGrid::kNone) {
           if (!(g < pool_[occupant].g)) continue;  // not cheaper: keep the occupant
         }
@@ -238,7 +239,7 @@ class Planner {
         child.depth = pool_[top.node].depth + 1;
         child.closed = false;
         child.superseded = false;
-        grid_.assign(key, count, key_of);
+        grid_.set(slot, key, count);
         open_.push({g + w * child.h, child.h, count});
         if (child.h < pool_[best].h) best = count;
         const std::uint32_t id = count++;
