@@ -2,18 +2,38 @@
 // the broad phase + exact tests with a brute-force pure-FCL check on random edges.
 #include "sbmpo/spacecraft/fcl_environment.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <new>
 #include <random>
 #include <string>
 #include <thread>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 #include <gtest/gtest.h>
+
+// Count heap allocations made by this binary (to check that edge_valid makes none).
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"  // GCC 12 false positive on malloc/free
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace {
 
@@ -25,6 +45,19 @@ using sbmpo::spacecraft::State;
 using sbmpo::spacecraft::TriangleMesh;
 
 const double kPi = std::acos(-1.0);
+
+// The Checker interface SpacecraftModel<Checker> calls, exactly: const, noexcept, bool.
+static_assert(std::is_same_v<decltype(std::declval<const FclEnvironment&>().state_valid(
+                                 std::declval<const State&>())),
+                             bool>);
+static_assert(std::is_same_v<decltype(std::declval<const FclEnvironment&>().edge_valid(
+                                 std::declval<const State&>(), std::declval<const State&>(), 1.0)),
+                             bool>);
+static_assert(
+    noexcept(std::declval<const FclEnvironment&>().state_valid(std::declval<const State&>())));
+static_assert(noexcept(std::declval<const FclEnvironment&>().edge_valid(
+    std::declval<const State&>(), std::declval<const State&>(), 1.0)));
+static_assert(std::is_copy_constructible_v<FclEnvironment>);
 
 std::string data_dir() {
   return (std::filesystem::path(__FILE__).parent_path().parent_path() / "data").string();
@@ -251,6 +284,40 @@ TEST(FclEnvironment, EdgeMarginAndEnds) {
   EXPECT_FALSE(e2.edge_valid(b, a, 5.0));
 }
 
+// The separating-axis box test used for box obstacles gives FCL's box-box answer.
+TEST(FclEnvironment, BoxSeparatingAxisTestMatchesFcl) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int overlaps = 0;
+  const int n = 5000;
+  for (int k = 0; k < n; ++k) {
+    const Vector3d ha(0.1 + std::abs(u(rng)), 0.1 + std::abs(u(rng)), 0.1 + std::abs(u(rng)));
+    const Vector3d hb(0.05 + std::abs(u(rng)), 0.05 + 2 * std::abs(u(rng)),
+                      0.05 + std::abs(u(rng)));
+    const Eigen::Matrix3d Ra = Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)))
+                                   .normalized()
+                                   .toRotationMatrix();
+    const Eigen::Matrix3d Rb = Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)))
+                                   .normalized()
+                                   .toRotationMatrix();
+    const Vector3d pa(u(rng), u(rng), u(rng)), pb = pa + 2.0 * Vector3d(u(rng), u(rng), u(rng));
+    const bool sat = sbmpo::spacecraft::detail::fcl_env::boxes_overlap(ha, Ra, pa, hb, Rb, pb);
+    const fcl::Boxd a(2 * ha.x(), 2 * ha.y(), 2 * ha.z()), b(2 * hb.x(), 2 * hb.y(), 2 * hb.z());
+    fcl::Transform3d ta = fcl::Transform3d::Identity(), tb = fcl::Transform3d::Identity();
+    ta.linear() = Ra;
+    ta.translation() = pa;
+    tb.linear() = Rb;
+    tb.translation() = pb;
+    fcl::CollisionRequestd req;
+    fcl::CollisionResultd res;
+    const bool ref = fcl::collide(&a, ta, &b, tb, req, res) > 0;
+    EXPECT_EQ(sat, ref) << k;
+    overlaps += ref ? 1 : 0;
+  }
+  EXPECT_GT(overlaps, n / 5);
+  EXPECT_LT(overlaps, n - n / 5);
+}
+
 // ---- brute force ----------------------------------------------------------------------------
 
 struct Field {
@@ -446,6 +513,40 @@ TEST(FclEnvironment, ConcurrentConstCallsAgree) {
   tb.join();
   EXPECT_EQ(got_a, expected);
   EXPECT_EQ(got_b, expected);
+}
+
+// Spheres (analytic) and boxes (separating axes) allocate nothing per call, near or far, valid
+// or not, with eq. (10) on.
+TEST(FclEnvironment, EdgeValidDoesNotAllocate) {
+  FclEnvironment env;
+  FclEnvironmentOptions o;
+  o.clearance_margin_m = 0.3;
+  o.imminent_collision_decel_mps2 = 0.01;
+  ASSERT_EQ(env.set_options(o), "");
+  ASSERT_EQ(env.add_sphere(Vector3d(3, 0, 0), 1.0), "");
+  ASSERT_EQ(env.add_sphere(Vector3d(-3, 1, 0), 0.5), "");
+  ASSERT_EQ(env.add_box(Vector3d(0, 3, 0), Vector3d(1, 2, 1), about_z(30)), "");
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<State> from, to;
+  for (int k = 0; k < 1000; ++k) {
+    const Vector3d p(4 * u(rng), 4 * u(rng), 4 * u(rng)), v(u(rng), u(rng), u(rng));
+    from.push_back(make_state(p, v, about_z(180 * u(rng))));
+    to.push_back(make_state(p + 2 * v, v, about_y(180 * u(rng))));
+  }
+  int valid = 0;
+  for (std::size_t k = 0; k < from.size(); ++k)
+    valid += env.edge_valid(from[k], to[k], 2.0);  // warm
+  const long before = g_allocations.load();
+  for (int rep = 0; rep < 3; ++rep) {
+    for (std::size_t k = 0; k < from.size(); ++k) {
+      valid += env.edge_valid(from[k], to[k], 2.0);
+      valid += env.state_valid(to[k]);
+    }
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GT(valid, 0);
+  EXPECT_LT(valid, 7000);  // some edges and states were rejected: the near paths ran
 }
 
 // ---- timing (printed; loose bound only) -----------------------------------------------------

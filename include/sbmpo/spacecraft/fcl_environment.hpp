@@ -12,7 +12,8 @@
 //!
 //! ### Obstacles (all in the target frame; attitudes are obstacle->target quaternions)
 //! - sphere: centre, radius. Decided analytically (exact box-sphere distance), never by FCL.
-//! - box: centre, edge lengths, attitude (fcl::Box).
+//! - box: centre, edge lengths, attitude. Decided by an exact separating-axis test (the same
+//!   answer as FCL's box-box test, without its allocation on contact); an fcl::Box is kept too.
 //! - cylinder: centre, radius, length, attitude. The axis is the obstacle's local z axis
 //!   (FCL's convention), and the centre is the middle of the axis.
 //! - triangle mesh: binary/ASCII STL or OBJ (mesh_io.hpp), position, attitude, uniform scale;
@@ -23,12 +24,13 @@
 //! ### Clearance margin
 //! A pose is valid when the box keeps `clearance_margin_m` (m, >= 0) from every obstacle.
 //! Spheres: exact Euclidean distance between box and sphere >= margin. Boxes, cylinders and
-//! meshes: FCL collision of the obstacle with the spacecraft box *inflated* by the margin on
-//! every side (edge lengths + 2 margin). The inflated box contains every point within the margin
-//! of the real box, so an accepted pose always has Euclidean clearance >= margin; near the box's
-//! edges and corners the test is conservative (it can reject clearances up to sqrt(3) margin).
-//! FCL's libccd distance is not used for decisions: it is known to overestimate box-box
-//! distances (fcl issue #508), which would accept poses that are too close.
+//! meshes: no contact between the obstacle and the spacecraft box *inflated* by the margin on
+//! every side (edge lengths + 2 margin; separating axes for boxes, FCL for the others). The
+//! inflated box contains every point within the margin of the real box, so an accepted pose always
+//! has Euclidean clearance >= margin; near the box's edges and corners the test is conservative (it
+//! can reject clearances up to sqrt(3) margin). FCL's libccd distance is not used for decisions: it
+//! is known to overestimate box-box distances (fcl issue #508), which would accept poses that are
+//! too close.
 //!
 //! ### Edge guarantee
 //! The edge between two planner states is the RK4 arc of one planning step. It is checked as
@@ -74,10 +76,10 @@
 //!
 //! ### Threads and allocation
 //! After the obstacles are added the object is read-only: every const member can be called
-//! from several threads at once. `state_valid` and `edge_valid` allocate nothing on their own;
-//! the FCL narrow phase (boxes, cylinders, meshes) reuses a thread_local result buffer, but
-//! FCL's libccd back end makes small temporary allocations inside GJK (box-cylinder pairs and
-//! box-triangle tests). Spheres and the broad phase never call FCL. There are no counters.
+//! from several threads at once. With spheres and boxes only, `state_valid` and `edge_valid`
+//! never allocate and never call FCL (tested). Cylinders and meshes go to FCL, which reuses a
+//! thread_local result buffer, but FCL's libccd back end makes small temporary allocations
+//! inside GJK (box-cylinder pairs, box-triangle tests). There are no counters.
 //! The add_* functions and `set_options` are not thread-safe against concurrent readers.
 
 #include <algorithm>
@@ -280,6 +282,34 @@ inline double point_cylinder_distance(const Eigen::Vector3d& x, double r, double
   q.z() = std::clamp(x.z(), -hl, hl);
   offset = q - x;
   return offset.norm();
+}
+
+//! Separating-axis test of two oriented boxes (half extents ha, hb; rotations to the common
+//! frame Ra, Rb; centres pa, pb): the 3 + 3 face normals and the 9 edge-edge cross products.
+//! True when they overlap or touch. A small epsilon on |R| keeps near-parallel edge pairs from
+//! producing a false separation, so the test errs only toward overlap.
+inline bool boxes_overlap(const Eigen::Vector3d& ha, const Eigen::Matrix3d& Ra,
+                          const Eigen::Vector3d& pa, const Eigen::Vector3d& hb,
+                          const Eigen::Matrix3d& Rb, const Eigen::Vector3d& pb) noexcept {
+  const Eigen::Matrix3d R = Ra.transpose() * Rb;  // b's axes in a's frame (columns)
+  const Eigen::Vector3d t = Ra.transpose() * (pb - pa);
+  const Eigen::Matrix3d A = R.cwiseAbs().array() + 1e-12;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(t[i]) > ha[i] + A.row(i).dot(hb)) return false;
+  }
+  for (int j = 0; j < 3; ++j) {
+    if (std::abs(t.dot(R.col(j))) > A.col(j).dot(ha) + hb[j]) return false;
+  }
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double ra = ha[i1] * A(i2, j) + ha[i2] * A(i1, j);
+      const double rb = hb[j1] * A(i, j2) + hb[j2] * A(i, j1);
+      if (std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) > ra + rb) return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace detail::fcl_env
@@ -522,6 +552,7 @@ class FclEnvironment {
     const Eigen::Vector3d v = x.segment<3>(kVel);
     const Eigen::Vector3d p = x.segment<3>(kPos);
     const double v2 = v.squaredNorm();
+    if (!std::isfinite(v2)) return false;
     if (v2 == 0.0) return true;
     // Cheap exit: d >= |p - c| - R - rho for every obstacle (bounding spheres). If even that
     // lower bound leaves room to stop, v . n <= |v| <= sqrt(2 a d) for the nearest one.
@@ -729,6 +760,10 @@ class FclEnvironment {
                        double extra_m) const noexcept {
     const double need = options_.clearance_margin_m + extra_m;
     if (shape_clearance_lower_bound(s, pose) >= need) return true;
+    if (s.kind == ObstacleKind::kBox) {  // exact SAT, cheaper than FCL and allocation-free
+      return !detail::fcl_env::boxes_overlap(half_ + Eigen::Vector3d::Constant(need), pose.R,
+                                             pose.p, s.half, s.rotation, s.position);
+    }
     try {
       const Eigen::Vector3d size = 2.0 * (half_ + Eigen::Vector3d::Constant(need));
       const fcl::Boxd box(size.x(), size.y(), size.z());
