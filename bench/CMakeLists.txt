@@ -1,1 +1,89 @@
-# benchmarks
+# Benchmarks (see bench/RESULTS.md for what they measured and the commands).
+#   - Google Benchmark microbenchmarks, registered with CTest under the label `bench`:
+#       ctest -L bench
+#   - scaling: planning time and node count vs obstacles, distance and samples (needs sbmpo::fcl)
+#   - compare: sbmpo against OMPL on the same problems (needs OMPL; Debian's libompl-dev)
+# Targets whose headers are missing (work in progress elsewhere in the tree) are skipped, so the
+# build never breaks on them.
+include(SbmpoWarnings)
+
+set(SBMPO_INC ${PROJECT_SOURCE_DIR}/include/sbmpo)
+set(SBMPO_HAVE_SPACECRAFT OFF)
+if(EXISTS ${SBMPO_INC}/spacecraft/model.hpp AND EXISTS ${SBMPO_INC}/spacecraft/heuristics.hpp
+   AND EXISTS ${SBMPO_INC}/spacecraft/rendezvous.hpp)
+  set(SBMPO_HAVE_SPACECRAFT ON)
+endif()
+set(SBMPO_HAVE_RENDEZVOUS OFF)
+if(SBMPO_HAVE_SPACECRAFT AND TARGET sbmpo::fcl AND EXISTS ${SBMPO_INC}/spacecraft/fcl_environment.hpp)
+  set(SBMPO_HAVE_RENDEZVOUS ON)
+endif()
+
+# Helper: a bench program with the project's warnings, optimised even in Debug trees' absence of
+# a build type (the top-level default is Release).
+function(sbmpo_bench_exe name)
+  cmake_parse_arguments(A "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${A_SOURCES})
+  target_link_libraries(${name} PRIVATE sbmpo::sbmpo ${A_LIBS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  sbmpo_set_warnings(${name})
+endfunction()
+
+# ---- microbenchmarks ---------------------------------------------------------------------------
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  set(_bench_targets bench_core)
+  sbmpo_bench_exe(bench_core SOURCES bench_core.cpp LIBS benchmark::benchmark)
+  if(SBMPO_HAVE_SPACECRAFT)
+    sbmpo_bench_exe(bench_spacecraft SOURCES bench_spacecraft.cpp LIBS benchmark::benchmark)
+    list(APPEND _bench_targets bench_spacecraft)
+  else()
+    message(STATUS "sbmpo bench: spacecraft headers missing, bench_spacecraft skipped")
+  endif()
+  if(SBMPO_HAVE_RENDEZVOUS)
+    sbmpo_bench_exe(bench_fcl SOURCES bench_fcl.cpp LIBS benchmark::benchmark sbmpo::fcl)
+    list(APPEND _bench_targets bench_fcl)
+  else()
+    message(STATUS "sbmpo bench: FCL environment or rendezvous facade missing, bench_fcl skipped")
+  endif()
+  foreach(t ${_bench_targets})
+    # Google Benchmark 1.7 takes the minimum time as a plain number of seconds.
+    add_test(NAME ${t} COMMAND ${t} --benchmark_min_time=0.05)
+    set_tests_properties(${t} PROPERTIES LABELS bench TIMEOUT 120)
+  endforeach()
+else()
+  message(STATUS "sbmpo bench: Google Benchmark not found (Debian: libbenchmark-dev), microbenchmarks skipped")
+endif()
+
+# ---- scaling sweep (no OMPL needed) ------------------------------------------------------------
+if(SBMPO_HAVE_RENDEZVOUS)
+  sbmpo_bench_exe(scaling SOURCES scaling.cpp bench_report.cpp LIBS sbmpo::fcl)
+  target_compile_definitions(scaling PRIVATE SBMPO_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  add_test(NAME bench_scaling_quick
+           COMMAND scaling --quick --no-results --outdir ${CMAKE_CURRENT_BINARY_DIR}/scaling-quick)
+  set_tests_properties(bench_scaling_quick PROPERTIES LABELS bench TIMEOUT 120)
+endif()
+
+# ---- sbmpo against OMPL ------------------------------------------------------------------------
+find_package(ompl QUIET CONFIG)
+if(ompl_FOUND OR OMPL_FOUND)
+  # Debian's omplConfig.cmake lists the Boost development symlinks (libboost_*.so), which are
+  # absent when only the runtime libraries are installed. libompl.so already links what it needs,
+  # so keep only the entries that exist (and plain names such as `ode` that the linker resolves).
+  set(SBMPO_OMPL_LIBS "")
+  foreach(_lib ${OMPL_LIBRARIES})
+    if(NOT IS_ABSOLUTE "${_lib}" OR EXISTS "${_lib}")
+      list(APPEND SBMPO_OMPL_LIBS "${_lib}")
+    endif()
+  endforeach()
+  sbmpo_bench_exe(compare SOURCES compare.cpp bench_report.cpp LIBS ${SBMPO_OMPL_LIBS})
+  # OMPL's headers are third-party: include them as system headers so -Wshadow stays ours.
+  target_include_directories(compare SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_compile_definitions(compare PRIVATE SBMPO_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  if(SBMPO_HAVE_RENDEZVOUS)
+    target_link_libraries(compare PRIVATE sbmpo::fcl)
+    target_compile_definitions(compare PRIVATE SBMPO_BENCH_RENDEZVOUS=1)
+  endif()
+  message(STATUS "sbmpo bench: OMPL ${OMPL_VERSION} found, building bench/compare")
+else()
+  message(STATUS "sbmpo bench: OMPL not found (Debian: libompl-dev), bench/compare not built")
+endif()
