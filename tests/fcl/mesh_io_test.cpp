@@ -22,15 +22,23 @@ std::string data_dir() {
   return (std::filesystem::path(__FILE__).parent_path().parent_path() / "data").string();
 }
 
-// A scratch directory private to this test process.
+// A scratch directory private to this test process, removed when the process ends.
+struct ScratchDir {
+  std::filesystem::path path;
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
 std::filesystem::path scratch_dir() {
-  static const std::filesystem::path dir = [] {
+  static const ScratchDir dir{[] {
     auto d = std::filesystem::temp_directory_path() /
              ("sbmpo_mesh_io_test_" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     return d;
-  }();
-  return dir;
+  }()};
+  return dir.path;
 }
 
 std::string write_file(const std::string& name, const std::string& bytes) {

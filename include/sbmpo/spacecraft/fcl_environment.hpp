@@ -39,7 +39,8 @@
 //! changes little), with the attitude slerped from q_from to q_to (the geodesic; exact for a
 //! constant-axis rotation). With dt of a few seconds and speeds below a few m/s the difference
 //! to the real arc is millimetres. A model that keeps its RK4 sub-step states can call
-//! `edge_valid(x_k, x_k+1, h)` on each sub-step instead, to check the arc piecewise.
+//! `edge_valid(x_k, x_k+1, h)` on each sub-step instead, to check the arc piecewise. With
+//! dt_s <= 0 (or not finite) the curve is the straight segment between the two positions.
 //!
 //! Along that curve, with tol = `edge_tolerance_m`:
 //! - both end poses are checked exactly at the margin (as in `state_valid`);
@@ -51,11 +52,13 @@
 //! hull of the Hermite curve, theta the slerp angle).
 //! - Spheres: conservative advancement. At s the exact clearance c gives a safe step
 //!   max(c - margin, tol) / D.
-//! - FCL shapes: interval bisection. The box at the middle of a span of half-length e/D (in
+//! - Boxes, cylinders, meshes: interval bisection. The box at the middle of a span of half-length
+//! e/D (in
 //!   metres of motion: e), inflated by margin + e, covers every pose of the span; if it is free
 //!   the span is, if not the span is split, down to e <= tol.
 //! An edge is accepted only if every span closes. The cost adapts: a pose far from an obstacle
-//! settles the whole edge in one test, only grazing contact needs many.
+//! settles the whole edge in one test, only grazing contact needs many. An edge that would need
+//! more than 2^20 steps near one sphere, or more than 60 levels of bisection, is rejected.
 //!
 //! ### Broad phase (why it is fast)
 //! The Hermite curve lies within `dev` of its chord (the Bezier control points' distance from
@@ -798,6 +801,7 @@ class FclEnvironment {
   //! Interval bisection against one FCL shape along the edge (see the file comment).
   bool shape_edge_free(const detail::fcl_env::EdgePath& path, const Shape& s) const noexcept {
     if (!shape_pose_free(s, path.pose(1.0), 0.0)) return false;  // the end state, exactly
+    if (!shape_pose_free(s, path.pose(0.0), 0.0)) return false;  // and the start
     const double tol = options_.edge_tolerance_m;
     const double motion = path.speed + path.theta * rho_;
     struct Span {
