@@ -327,7 +327,7 @@ int run_single(const std::vector<std::string>& args) {
 
   cli::Scenario s;
   try {
-    s = cli::load_scenario(scenario_path);
+    s = cli::load_scenario(scenario_path, cli::parse_options());
   } catch (const cli::ScenarioError& e) {
     std::cerr << e.what() << "\n";
     return kExitInvalid;
@@ -392,7 +392,7 @@ BatchRow plan_one(const std::string& path, const std::optional<std::uint64_t>& s
   BatchRow row;
   row.file = path;
   try {
-    cli::Scenario s = cli::load_scenario(path);
+    cli::Scenario s = cli::load_scenario(path, cli::parse_options());
     if (seed) s.planner.seed = *seed;
     row.name = s.name;
     const cli::PlanOutcome o = cli::run_plan(s);

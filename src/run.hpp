@@ -39,6 +39,9 @@ struct PlanOutcome {
   double planning_time_s = 0.0;
 };
 
+//! Parse options with the FCL start/goal-against-mesh check wired in.
+ParseOptions parse_options();
+
 //! Plan `scenario`. Thread-safe: each call builds its own planner. Never throws on a valid
 //! Scenario except std::bad_alloc (the node pool is sized by planner.max_nodes).
 PlanOutcome run_plan(const Scenario& scenario, const ProgressFn& progress = {});

@@ -12,6 +12,8 @@
 //! (`FILE:LINE:COL: MESSAGE` for YAML syntax errors).
 
 #include <Eigen/Core>
+
+#include "sbmpo/spacecraft/rendezvous.hpp"
 #include <Eigen/Geometry>
 
 #include <cstdint>
@@ -88,25 +90,32 @@ struct Obstacle {
 
 const char* to_string(Obstacle::Kind k) noexcept;
 
-//! Planner settings (`planner:` block). Every field has a default, kept in PlannerDefaults.
+//! Planner settings (`planner:` block). Every field has a default, kept in PlannerDefaults and
+//! taken from the library's RendezvousSettings, so the CLI and the C++ facade plan alike.
 struct PlannerDefaults {
+  static constexpr spacecraft::RendezvousSettings kLib{};
   static constexpr Objective objective = Objective::MinTime;
-  static constexpr double step_s = 2.0;                  //!< each edge holds one control this long
-  static constexpr int samples_per_expansion = 24;       //!< controls sampled per expansion
-  static constexpr SamplerKind sampler = SamplerKind::Halton;
-  static constexpr int corner_samples = 8;               //!< corners+uniform: how many are corners
-  static constexpr std::uint64_t seed = 1;
-  static constexpr double grid_position_m = 1.0;
-  static constexpr double grid_velocity_mps = 0.05;
-  static constexpr double grid_attitude_deg = 10.0;
-  static constexpr double grid_angular_velocity_deg_s = 1.0;
-  static constexpr int max_iterations = 200000;
-  static constexpr int max_nodes = 300000;          //!< ~190 B per node plus the grid: ~100 MB
-  static constexpr double time_budget_s = 60.0;          //!< wall clock; 0 = none
-  static constexpr double heuristic_weight = 3.0;   //!< weighted A*: cost within 3x the optimum
-  static constexpr bool imminent_collision = true;       //!< eq. (10) speed limit near obstacles
-  static constexpr double clearance_m = 0.5;             //!< margin added around every obstacle
-  static constexpr bool goal_check_on_generation = true; //!< stop when a generated vertex is in the goal
+  static constexpr double step_s = kLib.step_s;                  //!< each edge holds one control this long
+  static constexpr int samples_per_expansion = kLib.samples_per_expansion;  //!< controls per expansion
+  static constexpr SamplerKind sampler = SamplerKind::CornersUniform;
+  static constexpr int corner_samples = kLib.corner_samples;     //!< corners+uniform: how many are corners
+  static constexpr std::uint64_t seed = kLib.seed;
+  static constexpr double grid_position_m = kLib.grid_position_m;
+  static constexpr double grid_velocity_mps = kLib.grid_velocity_mps;
+  //! A rotation by theta moves the quaternion components by about theta / 2.
+  static constexpr double grid_attitude_rad = 2.0 * kLib.grid_quaternion;
+  static constexpr double grid_angular_velocity_radps = kLib.grid_angular_velocity_radps;
+  static constexpr int max_iterations = kLib.max_iterations;
+  static constexpr int max_nodes = kLib.max_nodes;               //!< ~190 B per node plus the grid
+  static constexpr double time_budget_s = 60.0;                  //!< wall clock; 0 = none
+  static constexpr double heuristic_weight = kLib.heuristic_weight;
+  //! eq. (10) off by default: measured to cost more than it saves here (bench/RESULTS.md).
+  static constexpr bool imminent_collision = false;
+  static constexpr double clearance_m = 0.5;                     //!< margin added around every obstacle
+  static constexpr bool goal_check_on_generation = kLib.goal_check_on_generation;
+  static constexpr bool analytic_connection = kLib.analytic_connection;  //!< analytic expansion to the goal
+  static constexpr int connect_every = kLib.connect_every;
+  static constexpr int connect_patience = kLib.connect_patience;
 };
 
 struct PlannerSettings {
@@ -118,9 +127,8 @@ struct PlannerSettings {
   std::uint64_t seed = PlannerDefaults::seed;
   double grid_position_m = PlannerDefaults::grid_position_m;
   double grid_velocity_mps = PlannerDefaults::grid_velocity_mps;
-  double grid_attitude_rad = PlannerDefaults::grid_attitude_deg * 3.14159265358979323846 / 180.0;
-  double grid_angular_velocity_radps =
-      PlannerDefaults::grid_angular_velocity_deg_s * 3.14159265358979323846 / 180.0;
+  double grid_attitude_rad = PlannerDefaults::grid_attitude_rad;
+  double grid_angular_velocity_radps = PlannerDefaults::grid_angular_velocity_radps;
   int max_iterations = PlannerDefaults::max_iterations;
   int max_nodes = PlannerDefaults::max_nodes;
   double time_budget_s = PlannerDefaults::time_budget_s;
@@ -128,6 +136,9 @@ struct PlannerSettings {
   bool imminent_collision = PlannerDefaults::imminent_collision;
   double clearance_m = PlannerDefaults::clearance_m;
   bool goal_check_on_generation = PlannerDefaults::goal_check_on_generation;
+  bool analytic_connection = PlannerDefaults::analytic_connection;
+  int connect_every = PlannerDefaults::connect_every;
+  int connect_patience = PlannerDefaults::connect_patience;
 };
 
 struct Scenario {

@@ -15,6 +15,3 @@ obstacles:
   - mesh: {file: meshes/panel.stl, position: [-28.0, -15.0, 5.0], attitude_euler_deg: [45, 0, 60], scale: 2.0}
 planner:
   objective: min_time
-  step_s: 2.0
-  heuristic_weight: 5.0
-  max_nodes: 1000000

@@ -14,7 +14,4 @@ obstacles:
   - box: {center: [4.5, 6.0, 0.0], size: [0.2, 8.0, 2.0], attitude_euler_deg: [0.0, 0.0, 0.0]}
 planner:
   objective: min_time
-  step_s: 2.0
-  heuristic_weight: 5.0
   clearance_m: 0.3
-  max_nodes: 1000000

@@ -1,29 +1,22 @@
 # Section IV of Francis et al. (AIAA GNC 2013) with 7 random spheres, minimum-time heuristic.
-# The paper reports a 179.23 m path found in 2.233 s.
+# The paper reports a 179.23 m path found in 2.233 s; it does not give its spheres.
 #
-# The spheres were drawn once with Python's random.Random(2013) and written here: for each,
-# a fraction t ~ U(0.1, 0.9) along the straight line start -> goal, a radius r ~ U(4, 9) m, and
-# a centre offset from the line by U(0.3, 0.9) r in a random direction perpendicular to it, so
-# every sphere cuts the straight line (it matters) but leaves the other side free; a draw was
-# rejected when it came within 3 m of an earlier sphere (no sphere blocks another's gap).
+# These are layout 1 of sbmpo::spacecraft::paper_clutter(seed) (include/sbmpo/spacecraft/
+# scenarios.hpp), the rule the benchmarks use for their 20 seeded layouts: centre on the
+# start-goal line at t ~ U(0.15, 0.85), pushed off it by U(0, 10) m, radius U(4, 12) m.
 name: paper-cluttered
 start:
-  position: [-101.0, -87.5, -111.2]
-  attitude_euler_deg: [-45.0, -25.0, 0.0]
+  position: [-101.0, -87.5, -111.2]       # m, target frame
+  attitude_euler_deg: [-45.0, -25.0, 0.0] # yaw, pitch, roll (intrinsic Z-Y-X)
 goal:
-  position: [0.0, 0.0, 0.0]
-  tolerance: {position: 2.0, velocity: 0.1, attitude_deg: 10.0, angular_velocity_deg_s: 1.0}
+  position: [0.0, 0.0, 0.0]               # at rest and aligned (the defaults)
 obstacles:
-  - sphere: {center: [-58.92, -46.31, -62.20], radius: 4.26}
-  - sphere: {center: [-32.47, -24.90, -31.22], radius: 5.94}
-  - sphere: {center: [-45.66, -44.65, -47.52], radius: 6.83}
-  - sphere: {center: [-83.04, -74.53, -98.46], radius: 5.97}
-  - sphere: {center: [-13.29, -15.25, -19.91], radius: 8.38}
-  - sphere: {center: [-69.59, -58.18, -77.40], radius: 5.49}
-  - sphere: {center: [-75.82, -64.48, -87.03], radius: 4.19}
+  - sphere: {center: [-31.979, -33.857, -41.601], radius: 7.131}
+  - sphere: {center: [-37.707, -30.954, -39.775], radius: 7.049}
+  - sphere: {center: [-26.739, -16.511, -28.764], radius: 11.658}
+  - sphere: {center: [-14.457, -19.689, -24.934], radius: 11.124}
+  - sphere: {center: [-83.921, -66.470, -87.185], radius: 4.510}
+  - sphere: {center: [-49.066, -47.548, -60.909], radius: 6.798}
+  - sphere: {center: [-56.866, -51.398, -61.980], radius: 10.835}
 planner:
-  objective: min_time
-  step_s: 4.0
-  heuristic_weight: 10.0
-  max_nodes: 1000000
-  grid: {position_m: 2.0, velocity_mps: 0.1, attitude_deg: 20.0, angular_velocity_deg_s: 2.0}
+  objective: min_time                     # every other setting is the documented default

@@ -17,10 +17,5 @@ goal:
   velocity: [0.0, 0.0, 0.0]
   attitude_euler_deg: [0.0, 0.0, 0.0]
   angular_velocity_deg_s: [0.0, 0.0, 0.0]
-  tolerance: {position: 2.0, velocity: 0.1, attitude_deg: 10.0, angular_velocity_deg_s: 1.0}
 planner:
-  objective: min_distance
-  step_s: 4.0
-  heuristic_weight: 10.0
-  max_nodes: 1000000
-  grid: {position_m: 2.0, velocity_mps: 0.1, attitude_deg: 20.0, angular_velocity_deg_s: 2.0}
+  objective: min_distance               # every other setting is the documented default

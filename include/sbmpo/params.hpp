@@ -27,6 +27,10 @@ struct Params {
   //! Analytic expansion: try the Connector on every connect_every-th selected vertex
   //! (0 = never). Only used when the planner has a Connector other than NoConnector.
   int connect_every = 1;
+  //! After the first successful connection, keep expanding up to this many vertices for a
+  //! cheaper one (stopping early once the open list's best f reaches the connection's cost).
+  //! 0 = accept the first connection at once (Hybrid A* style).
+  int connect_patience = 0;
 
   //! The implicit grid: number of keyed state dimensions, their indices and their resolutions
   //! (cell size in the units of that state component).

@@ -117,7 +117,9 @@ class Planner {
     r.final_heuristic = 0.0;
     r.iterations = r.nodes = r.replacements = r.rejected = r.connect_attempts = 0;
     r.connected_segments = 0;
-    conn_count_ = 0;
+    best_count_ = 0;
+    best_node_ = ImplicitGrid::kNone;
+    best_total_ = 0.0;
     r.invalid_parameter = invalid_;
     r.planning_time_s = 0.0;
     if (invalid_ != nullptr) {
@@ -144,7 +146,6 @@ class Planner {
     std::uint32_t count = 0;
     Node& root = pool_[count];
     root.x = start;
-    root.u = Control{};
     root.g = 0.0;
     root.h = heuristic_(start);
     root.parent = ImplicitGrid::kNone;
@@ -167,7 +168,13 @@ class Planner {
 
     Control u{};
     State next{};
+    std::int64_t connect_deadline = 0;  // with connect_patience: stop looking for better ones here
     while (final_node == ImplicitGrid::kNone) {
+      if (best_node_ != ImplicitGrid::kNone &&
+          (open_.empty() || r.iterations >= connect_deadline || open_.top().f >= best_total_)) {
+        status = Status::Solved;  // the best connection found: nothing cheaper is left in reach
+        break;
+      }
       if (open_.empty()) {
         status = Status::OpenListExhausted;
         break;
@@ -198,11 +205,15 @@ class Planner {
       cur.closed = true;
       ++r.iterations;
       if constexpr (kHasConnector) {
-        if (p.connect_every > 0 && (r.iterations - 1) % p.connect_every == 0 &&
-            try_connect(top.node, goal)) {
-          final_node = top.node;
-          status = Status::Solved;
-          break;
+        if (p.connect_every > 0 && (r.iterations - 1) % p.connect_every == 0) {
+          const bool first = best_node_ == ImplicitGrid::kNone;
+          if (try_connect(top.node, goal) && first) {
+            if (p.connect_patience == 0) {
+              status = Status::Solved;
+              break;
+            }
+            connect_deadline = r.iterations + p.connect_patience;
+          }
         }
       }
 
@@ -255,6 +266,15 @@ class Planner {
       }
     }
 
+    // A connection found on the way wins over a sampled goal vertex only when cheaper; it also
+    // stands when a limit stopped the search that was looking for a better one.
+    if (best_node_ != ImplicitGrid::kNone &&
+        (final_node == ImplicitGrid::kNone || best_total_ < pool_[final_node].g)) {
+      final_node = best_node_;
+      status = Status::Solved;
+    } else {
+      best_count_ = 0;
+    }
     r.nodes = count;
     r.status = status;
     extract_path(final_node != ImplicitGrid::kNone ? final_node : best, dt);
@@ -275,7 +295,8 @@ class Planner {
   };
 
   //! Analytic expansion from vertex `id`: integrate the connector's proposal through the model;
-  //! keep it (in conn_*) only if every edge is valid and it ends in the goal.
+  //! it counts only if every edge is valid and it ends in the goal, and it is kept (in best_*)
+  //! when it is cheaper than any connection found before.
   bool try_connect(std::uint32_t id, const Goal& goal) noexcept {
     ++result_.connect_attempts;
     const int n = connector_(pool_[id].x, conn_u_, conn_dt_, kMaxConnectSegments);
@@ -289,8 +310,18 @@ class Planner {
       x = conn_x_[i];
     }
     if (!goal.contains(x)) return false;
-    conn_count_ = n;
-    conn_cost_ = c;
+    const double total = pool_[id].g + c;
+    if (best_node_ == ImplicitGrid::kNone || total < best_total_) {
+      for (int i = 0; i < n; ++i) {
+        best_u_[i] = conn_u_[i];
+        best_dt_[i] = conn_dt_[i];
+        best_x_[i] = conn_x_[i];
+      }
+      best_count_ = n;
+      best_cost_ = c;
+      best_total_ = total;
+      best_node_ = id;
+    }
     return true;
   }
 
@@ -313,6 +344,7 @@ class Planner {
     if (!(p.heuristic_weight >= 0.0) || !std::isfinite(p.heuristic_weight))
       return "heuristic_weight";
     if (p.connect_every < 0) return "connect_every";
+    if (p.connect_patience < 0) return "connect_patience";
     if (p.grid_dims < 1 || p.grid_dims > kMaxGridDims) return "grid_dims";
     constexpr int state_dim = state_dim_or_zero();
     for (int j = 0; j < p.grid_dims; ++j) {
@@ -333,7 +365,7 @@ class Planner {
     ResultType& r = result_;
     const Node& end = pool_[last];
     const std::size_t len = static_cast<std::size_t>(end.depth) + 1;
-    const std::size_t extra = static_cast<std::size_t>(conn_count_);
+    const std::size_t extra = last == best_node_ ? static_cast<std::size_t>(best_count_) : 0u;
     r.states.resize(len + extra);  // within the capacity reserved by set_params: no allocation
     r.times_s.resize(len + extra);
     r.controls.resize(len + extra - 1);
@@ -349,15 +381,15 @@ class Planner {
     r.final_heuristic = end.h;
     double t = static_cast<double>(len - 1) * dt;
     for (std::size_t k = 0; k < extra; ++k) {
-      r.controls[len - 1 + k] = conn_u_[k];
-      t += conn_dt_[k];
-      r.states[len + k] = conn_x_[k];
+      r.controls[len - 1 + k] = best_u_[k];
+      t += best_dt_[k];
+      r.states[len + k] = best_x_[k];
       r.times_s[len + k] = t;
     }
     if (extra > 0) {
-      r.cost += conn_cost_;
-      r.final_heuristic = heuristic_(conn_x_[extra - 1]);
-      r.connected_segments = conn_count_;
+      r.cost += best_cost_;
+      r.final_heuristic = heuristic_(best_x_[extra - 1]);
+      r.connected_segments = best_count_;
     }
   }
 
@@ -369,8 +401,12 @@ class Planner {
   Control conn_u_[kMaxConnectSegments]{};
   double conn_dt_[kMaxConnectSegments]{};
   State conn_x_[kMaxConnectSegments]{};
-  int conn_count_ = 0;
-  double conn_cost_ = 0.0;
+  Control best_u_[kMaxConnectSegments]{};  // the cheapest accepted connection so far
+  double best_dt_[kMaxConnectSegments]{};
+  State best_x_[kMaxConnectSegments]{};
+  int best_count_ = 0;
+  double best_cost_ = 0.0, best_total_ = 0.0;
+  std::uint32_t best_node_ = ImplicitGrid::kNone;
   Params params_{};
   const char* invalid_ = "not configured";
   std::vector<Node> pool_;

@@ -144,7 +144,7 @@ std::vector<Case> cases() {
        "allows 10 s"},
       {"start_imminent_collision",
        "start:\n  position: [-20, 0, 0]\n  velocity: [1, 0, 0]\ngoal:\n  position: [20, 20, 0]\n"
-       "obstacles:\n  - sphere: {center: [-10, 0, 0], radius: 3}\n",
+       "obstacles:\n  - sphere: {center: [-10, 0, 0], radius: 3}\nplanner: {imminent_collision: true}\n",
        "scenario.yaml: start.velocity: the start moves toward obstacle obstacles[0].sphere at 1 m/s, "
        "above the eq. (10) stopping speed 0.455901 m/s: an imminent collision"},
   };

@@ -147,14 +147,26 @@ TEST_P(ExampleRoundTrip, ReplayReproducesRowsAndReachesGoal) {
   EXPECT_LE(q.angularDistance(s.goal.attitude), s.tolerance.attitude_rad + 1e-6);
   EXPECT_LE((x.segment<3>(10) - s.goal.angular_velocity_radps).norm(),
             s.tolerance.angular_velocity_radps + 1e-6);
+
+  // A finer, independent replay (16 RK4 sub-steps per row) still ends inside the goal: the
+  // planner's own discretisation does not fake the arrival.
+  Vec13 xf = rows.front().x;
+  for (std::size_t i = 0; i + 1 < rows.size(); ++i)
+    xf = integrate(xf, rows[i].u, rows[i + 1].t - rows[i].t, s.spacecraft.mass_kg,
+                   s.spacecraft.inertia_kgm2, 16);
+  EXPECT_LE((xf.head<3>() - s.goal.position_m).norm(), s.tolerance.position_m);
+  EXPECT_LE((xf.segment<3>(3) - s.goal.velocity_mps).norm(), s.tolerance.velocity_mps);
+  const Eigen::Quaterniond qf(xf[6], xf[7], xf[8], xf[9]);
+  EXPECT_LE(qf.angularDistance(s.goal.attitude), s.tolerance.attitude_rad);
+  EXPECT_LE((xf.segment<3>(10) - s.goal.angular_velocity_radps).norm(),
+            s.tolerance.angular_velocity_radps);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Examples, ExampleRoundTrip,
     ::testing::Values(Example{"minimal.yaml", 0, ""}, Example{"paper-cluttered.yaml", 0, ""},
-                      Example{"paper-uncluttered.yaml", 0,
-                              "min_distance ignores attitude: the goal attitude is not reached "
-                              "within max_nodes (planner tuning pending)"},
+                      Example{"paper-uncluttered.yaml", 0, ""},
+                      Example{"paper-uncluttered-docking.yaml", 0, ""},
                       Example{"docking-box-target.yaml", 0, ""},
                       Example{"debris-mesh.yaml", 0, ""}, Example{"no-solution.yaml", 1, ""}),
     [](const ::testing::TestParamInfo<Example>& i) {

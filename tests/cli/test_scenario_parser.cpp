@@ -38,7 +38,7 @@ TEST(ScenarioParser, MinimalTakesEveryDefault) {
   EXPECT_DOUBLE_EQ(s.planner.step_s, D::step_s);
   EXPECT_EQ(s.planner.samples_per_expansion, D::samples_per_expansion);
   EXPECT_EQ(s.planner.max_nodes, D::max_nodes);
-  EXPECT_DOUBLE_EQ(s.planner.grid_attitude_rad, D::grid_attitude_deg * kPi / 180.0);
+  EXPECT_DOUBLE_EQ(s.planner.grid_attitude_rad, D::grid_attitude_rad);
   EXPECT_DOUBLE_EQ(s.tolerance.position_m, 1.0);
   EXPECT_TRUE(s.obstacles.empty());
   EXPECT_TRUE(s.start.velocity_mps.isZero());

@@ -61,6 +61,14 @@ struct ConnectorOptions {
   //! Fraction of the thrust and torque boxes the proposal may use (< 1 leaves room for the
   //! small attitude errors of the rotation phases, so the body-frame command stays in the box).
   double authority = 0.999;
+  //! Min-time: give the axes that are not the bottleneck a gentler bang-bang that ends at the
+  //! same time as the slowest axis (same duration, straighter and shorter path; a rest-to-rest
+  //! manoeuvre becomes a straight line).
+  bool synchronize_axes = true;
+  //! With synchronize_axes: alternate the straight (synchronised) and the per-axis (curved)
+  //! profile from one attempt to the next, so a straight line blocked by an obstacle does not
+  //! rule out the curved arc around it.
+  bool alternate_profiles = true;
 };
 
 class RendezvousConnector {
@@ -92,6 +100,8 @@ class RendezvousConnector {
     n_ = 0;
     x_ = from;
     const bool timed = opt_.objective == Objective::MinTime;
+    sync_now_ = opt_.synchronize_axes && !(opt_.alternate_profiles && (attempt_++ & 1u));
+    if (timed) synchronize();
     if (!despin(timed)) return 0;
     if (!timed && !brake()) return 0;
     if (!slew(timed)) return 0;
@@ -139,13 +149,47 @@ class RendezvousConnector {
     return s < 1.0 ? Eigen::Vector3d(b * s) : b;
   }
 
+  //! Per-axis bang-bang profiles from the current state to the goal, with the per-axis
+  //! acceleration bounds accel_[i] (set by synchronize()).
+  void axis_profiles(BangBangProfile* out) const noexcept {
+    for (int i = 0; i < 3; ++i)
+      out[i] = bang_bang_profile(x_[kPos + i], x_[kVel + i], goal_.position_m[i],
+                                 goal_.velocity_mps[i], accel_[i], accel_[i]);
+  }
+
+  //! Set accel_ to the aligned bounds, then (synchronize_axes) lower the bound of each
+  //! non-bottleneck axis to the smallest that still arrives with the bottleneck axis, by
+  //! bisection (the minimum time falls monotonically as the bound grows).
+  void synchronize() noexcept {
+    accel_ = aligned_accel();
+    if (!sync_now_) return;
+    BangBangProfile p[3];
+    axis_profiles(p);
+    double T = 0.0;
+    for (int i = 0; i < 3; ++i)
+      if (p[i].feasible) T = std::max(T, p[i].total());
+    for (int i = 0; i < 3; ++i) {
+      if (!p[i].feasible || p[i].total() >= T * (1.0 - 1e-9)) continue;
+      double lo = 0.0, hi = accel_[i];
+      for (int it = 0; it < 40; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        const BangBangProfile q = bang_bang_profile(x_[kPos + i], x_[kVel + i],
+                                                    goal_.position_m[i], goal_.velocity_mps[i],
+                                                    mid, mid);
+        if (q.feasible && q.total() <= T) hi = mid;
+        else lo = mid;
+      }
+      accel_[i] = hi;
+    }
+  }
+
   //! Current command of the per-axis time-optimal bang-bang toward the goal (target frame).
   Eigen::Vector3d bang_bang_command(double horizon_s) const noexcept {
-    const Eigen::Vector3d A = aligned_accel();
+    BangBangProfile prof[3];
+    axis_profiles(prof);
     Eigen::Vector3d a = Eigen::Vector3d::Zero();
     for (int i = 0; i < 3; ++i) {
-      const BangBangProfile p = bang_bang_profile(x_[kPos + i], x_[kVel + i], goal_.position_m[i],
-                                                  goal_.velocity_mps[i], A[i], A[i]);
+      const BangBangProfile& p = prof[i];
       if (!p.feasible) continue;
       // average acceleration over the next horizon_s (so a switch inside it is not overshot)
       const double h1 = std::min(p.t1, horizon_s);
@@ -235,13 +279,14 @@ class RendezvousConnector {
 
   //! Phase 3, min-time: per-axis bang-bang with the attitude held (reached goal attitude).
   bool translate_min_time() noexcept {
-    const Eigen::Vector3d A = aligned_accel();
     double t1[3], t2[3], a1[3], a2[3];
     double breaks[8];
     int nb = 0;
+    synchronize();  // from the state the rotation phases really reached
+    BangBangProfile prof[3];
+    axis_profiles(prof);
     for (int i = 0; i < 3; ++i) {
-      const BangBangProfile p = bang_bang_profile(x_[kPos + i], x_[kVel + i], goal_.position_m[i],
-                                                  goal_.velocity_mps[i], A[i], A[i]);
+      const BangBangProfile& p = prof[i];
       if (!p.feasible) return false;
       a1[i] = p.a1;
       t1[i] = p.t1;
@@ -297,12 +342,15 @@ class RendezvousConnector {
   GoalRegion goal_;
   ConnectorOptions opt_;
   Eigen::Vector3d umax_, taumax_;
+  Eigen::Vector3d accel_ = Eigen::Vector3d::Zero();  //!< per-axis bounds of the current profile
   Eigen::Matrix3d J_;
   double inv_m_ = 0.01;
   // per-call scratch (the connector is used by one planner, one call at a time)
   Control* out_u_ = nullptr;
   double* out_dt_ = nullptr;
   int cap_ = 0, n_ = 0;
+  bool sync_now_ = true;
+  std::uint32_t attempt_ = 0;
   State x_;
 };
 

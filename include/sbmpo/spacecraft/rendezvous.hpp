@@ -21,6 +21,7 @@
 #include "sbmpo/spacecraft/heuristics.hpp"
 #include "sbmpo/spacecraft/model.hpp"
 #include "sbmpo/spacecraft/params.hpp"
+#include "sbmpo/spacecraft/scenarios.hpp"
 #include "sbmpo/spacecraft/state.hpp"
 
 namespace sbmpo::spacecraft {
@@ -31,25 +32,31 @@ enum class SamplerKind {
   CornersUniform,  //!< the bang-bang corners of the thrust box (torque 0 or a torque corner), then uniform
 };
 
-//! Every planner setting, with its default. Units in the names.
+//! Every planner setting, with its default. Units in the names. The defaults are the tuning
+//! measured in bench/RESULTS.md (scenario (b): 20 seeded clutter layouts).
 struct RendezvousSettings {
   Objective objective = Objective::MinTime;
-  double step_s = 2.0;               //!< each sampled edge holds one control this long
+  double step_s = 5.0;               //!< each sampled edge holds one control this long, s
   int samples_per_expansion = 24;    //!< controls sampled per expanded vertex
   SamplerKind sampler = SamplerKind::CornersUniform;
   int corner_samples = 8;            //!< CornersUniform: how many of the samples are corners
   std::uint64_t seed = 1;
-  double grid_position_m = 1.0;      //!< implicit-grid cell size of r (each axis)
-  double grid_velocity_mps = 0.05;   //!< of v
-  double grid_quaternion = 0.05;     //!< of each quaternion component (dimensionless)
-  double grid_angular_velocity_radps = 0.01;  //!< of omega
+  double grid_position_m = 2.0;      //!< implicit-grid cell size of r (each axis), m
+  double grid_velocity_mps = 0.05;   //!< of v, m/s (about a_max x step: one step moves one cell)
+  double grid_quaternion = 0.2;      //!< of each quaternion component (dimensionless; ~23 deg)
+  double grid_angular_velocity_radps = 0.05;  //!< of omega, rad/s
   int max_iterations = 200000;
   int max_nodes = 300000;
   double time_budget_s = 0.0;        //!< wall clock; 0 = none
   double heuristic_weight = 1.0;     //!< f = g + w h (w > 1: weighted A*, documented as such)
+  //! Heuristic acceleration bounds of the body aligned with the target frame (tighter, but only
+  //! near-optimistic when the body rotates; see MinTimeOptions / MinDistanceOptions).
+  bool heuristic_assume_aligned = false;
+  bool synchronize_axes = true;      //!< min-time connection: straight, time-synchronised axes
   bool goal_check_on_generation = true;
   bool analytic_connection = true;   //!< try RendezvousConnector on selected vertices
   int connect_every = 1;             //!< ... on every N-th expansion
+  int connect_patience = 0;          //!< expansions spent looking for a cheaper connection
   double connect_max_distance_m = std::numeric_limits<double>::infinity();
   double cruise_speed_mps = 0.0;     //!< straight-line connections: cruise cap (0 = none)
   ModelOptions model{};              //!< RK4 sub-steps and guards
@@ -189,6 +196,7 @@ class RendezvousPlanner {
     p.heuristic_weight = s.heuristic_weight;
     p.goal_check_on_generation = s.goal_check_on_generation;
     p.connect_every = s.analytic_connection ? s.connect_every : 0;
+    p.connect_patience = s.connect_patience;
     for (int i = 0; i < 3; ++i) {
       p.grid(i, kPos + i, s.grid_position_m);
       p.grid(3 + i, kVel + i, s.grid_velocity_mps);
@@ -203,7 +211,12 @@ class RendezvousPlanner {
     co.segment_s = s.step_s;
     co.max_distance_m = s.connect_max_distance_m;
     co.cruise_speed_mps = s.cruise_speed_mps;
+    co.synchronize_axes = s.synchronize_axes;
     RendezvousConnector conn(craft, goal, co, s.model);
+    MinTimeOptions mt;
+    mt.assume_aligned = s.heuristic_assume_aligned;
+    MinDistanceOptions md;
+    md.assume_aligned = s.heuristic_assume_aligned;
     time_.reset();
     dist_.reset();
     fuel_.reset();
@@ -211,13 +224,13 @@ class RendezvousPlanner {
     switch (s.objective) {
       case Objective::MinTime:
         time_ = std::make_unique<PlannerT<MinTimeHeuristic, ElapsedTimeCost>>(
-            model, MinTimeHeuristic(craft, goal), ElapsedTimeCost{}, sampler, p, conn);
+            model, MinTimeHeuristic(craft, goal, mt), ElapsedTimeCost{}, sampler, p, conn);
         st = time_->set_params(p);
         invalid_ = time_->invalid_parameter();
         break;
       case Objective::MinDistance:
         dist_ = std::make_unique<PlannerT<MinDistanceHeuristic, PathLengthCost>>(
-            model, MinDistanceHeuristic(craft, goal), PathLengthCost{}, sampler, p, conn);
+            model, MinDistanceHeuristic(craft, goal, md), PathLengthCost{}, sampler, p, conn);
         st = dist_->set_params(p);
         invalid_ = dist_->invalid_parameter();
         break;
@@ -269,15 +282,5 @@ class RendezvousPlanner {
   std::unique_ptr<PlannerT<MinFuelHeuristic, DeltaVCost>> fuel_;
   ResultType empty_{};
 };
-
-//! The paper's section IV start state: (-101.0, -87.5, -111.2) m at rest, Euler (yaw, pitch,
-//! roll) = (-45, -25, 0) deg, intrinsic Z-Y-X.
-inline State paper_start_state() {
-  State s = State::Zero();
-  s.segment<3>(kPos) << -101.0, -87.5, -111.2;
-  const double d = 3.14159265358979323846 / 180.0;
-  s.segment<4>(kQuat) = quat_from_euler_zyx_rad(-45.0 * d, -25.0 * d, 0.0);
-  return s;
-}
 
 }  // namespace sbmpo::spacecraft
