@@ -94,8 +94,10 @@ BENCHMARK(BM_HeuristicMinFuel);
 // corners+uniform sampler), integrate one 4 s RK4 step, compute the edge cost and heuristic,
 // look the cell up in the 13-D implicit grid, store it and push it on the open list. The grid
 // and heap are cleared in O(1) when full. Target: >= 3 million items/s per core.
+// range(0) is the capacity (nodes stored before the O(1) clear): 2^14 keeps grid, heap and pool
+// in cache; 2^20 is a realistic search size, where the random grid probes miss the cache.
 void BM_NodeGeneration(benchmark::State& state) {
-  constexpr std::size_t kCap = 1u << 20;
+  const std::size_t kCap = static_cast<std::size_t>(state.range(0));
   const sc::SpacecraftParams craft;
   const sc::SpacecraftModel<> model(craft);
   sc::RendezvousSampler sampler(craft, sc::SamplerKind::CornersUniform, 8);
@@ -124,7 +126,7 @@ void BM_NodeGeneration(benchmark::State& state) {
       open.clear();
       count = 0;
     }
-    const sc::State& x = parents[count & 4095];
+    const sc::State& x = parents[count & 4095u];
     sampler(x, count, static_cast<int>(count % 24), 24, u);
     if (!model.propagate(x, u, 4.0, next)) continue;
     const double g = cost(x, u, next, 4.0);
@@ -141,7 +143,7 @@ void BM_NodeGeneration(benchmark::State& state) {
   state.counters["occupied_frac"] =
       benchmark::Counter(static_cast<double>(dropped) / static_cast<double>(state.iterations()));
 }
-BENCHMARK(BM_NodeGeneration);
+BENCHMARK(BM_NodeGeneration)->Arg(1 << 14)->Arg(1 << 20);
 
 }  // namespace
 

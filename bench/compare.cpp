@@ -553,7 +553,12 @@ Run run_rendezvous_sbmpo(const bench::Rendezvous& s, std::uint64_t seed, bool co
   r.err_vel = o.errors.velocity_mps;
   r.err_att = o.errors.attitude_rad;
   r.err_rate = o.errors.angular_velocity_radps;
-  r.goal_distance = o.solved ? 0.0 : kNaN;
+  const sc::GoalRegion::Tolerance& tol = s.goal.tolerance;
+  r.goal_distance = o.solved ? 0.0
+                             : std::max({o.errors.position_m / tol.position_m,
+                                         o.errors.velocity_mps / tol.velocity_mps,
+                                         o.errors.attitude_rad / tol.attitude_rad,
+                                         o.errors.angular_velocity_radps / tol.angular_velocity_radps});
   r.states = o.nodes;
   r.status = status_of(r);
   return r;
@@ -604,6 +609,11 @@ Summary summarize(const Series& s) {
   return m;
 }
 
+//! OMPL's version from its numeric macros (Debian's config.h leaves OMPL_VERSION empty).
+std::string ompl_version() {
+  return bench::format("%d.%d.%d", OMPL_MAJOR_VERSION, OMPL_MINOR_VERSION, OMPL_PATCH_VERSION);
+}
+
 std::string ms(double s) { return std::isnan(s) ? "-" : bench::format("%.3g", s * 1e3); }
 std::string val(double v, const char* f = "%.2f") { return std::isnan(v) ? "-" : bench::format(f, v); }
 
@@ -648,7 +658,7 @@ int main(int argc, char** argv) {
   bench::make_dirs(logdir);
   const bench::Machine mach = bench::machine();
   const std::string commit = bench::git_commit(SBMPO_BENCH_SOURCE_DIR);
-  std::string md = "## sbmpo vs OMPL " OMPL_VERSION " (" + bench::now_string() + ")\n\n";
+  std::string md = "## sbmpo vs OMPL " + ompl_version() + " (" + bench::now_string() + ")\n\n";
   md += "Command: `" + cmdline + "` — machine: " + mach.cpu_model + ", " + std::to_string(mach.cores) +
         " logical CPUs (shared) — commit " + commit + ". Medians over the runs of this one " +
         "invocation; every OMPL run stops at its first exact solution or its budget. OMPL logs: `" +
@@ -692,26 +702,27 @@ int main(int argc, char** argv) {
     e.setup = "Table1Scenario of sbmpo/models/unicycle.hpp: 10 m field, start (1,1,0), goal disc r=0.2 m at "
               "(6.5,6.0), 3 circles, robot radius 0.1 m, v in [0,1] m/s, w in [-1.2,1.2] rad/s, step 0.5 s.\n"
               "RRT*: R^2, exact segment checks, first-solution time from the intermediate-solution callback.\n";
+    e.seed = 1;  // ompl::RNG::setSeed(1), once per process
     e.time_limit_s = rrtstar_budgets.back();
     e.memory_limit_mb = 0.0;
     e.runs_per_planner = t1_seeds;
     e.total_time_s = since(t_start);
     for (const Series& s : all) e.planners.push_back(to_log(s, false));
     const std::string log = logdir + (quick ? "/table1_unicycle_quick.log" : "/table1_unicycle.log");
-    if (!bench::write_ompl_log(log, e, std::string("OMPL version ") + OMPL_VERSION))
+    if (!bench::write_ompl_log(log, e, "OMPL version " + ompl_version()))
       std::fprintf(stderr, "cannot write %s\n", log.c_str());
 
     md += "### Table 1 unicycle (paper: SBMPO 7.39 m in 1.9 ms, RRT* 8.28 m in 50.0 ms)\n\n";
     md += bench::format("%d runs per planner (sbmpo: seeds 1-%d).\n\n", t1_seeds, t1_seeds);
     md += "| planner | budget | exact | median time to first solution (ms) | median path (m) at return | "
-          "time to path <= sbmpo's (ms, runs) | RRT* first / sbmpo |\n|---|---|---|---|---|---|---|\n";
+          "time to path <= sbmpo's median (ms, runs) | time to first / sbmpo's |\n|---|---|---|---|---|---|---|\n";
     std::printf("\nTable 1 unicycle, %d runs each\n%-22s %8s %6s %12s %10s %16s %10s\n", t1_seeds, "planner",
                 "budget", "exact", "first_ms", "path_m", "match_ms(runs)", "ratio");
     for (const Series& s : all) {
       const Summary m = summarize(s);
       const bool rrt_star = s.name.rfind("geometric_RRTstar", 0) == 0;
       const std::string ratio = (!std::isnan(m.first) && !std::isnan(ssb.first) && s.name != "sbmpo")
-                                    ? bench::format("%.1fx", m.first / ssb.first)
+                                    ? bench::format("%.3gx", m.first / ssb.first)
                                     : "-";
       const std::string match = rrt_star ? bench::format("%s (%d/%d)", ms(m.match).c_str(), m.matched, m.n) : "-";
       md += bench::format("| %s | %s | %d/%d | %s | %s | %s | %s |\n", s.label.c_str(),
@@ -723,7 +734,8 @@ int main(int argc, char** argv) {
     }
     md += "\nsbmpo's time is plan() after one warm-up plan (pools touched); OMPL's includes no setup. "
           "For RRT* the path column is the cost at the end of its budget; control RRT/SST stop at their "
-          "first exact solution.\n\n";
+          "first exact solution, except that OMPL 1.5's SST hands its solution to the problem definition "
+          "only when solve() returns, so its time is its budget. A ratio > 1 means OMPL took longer than sbmpo.\n\n";
   }
 
 #ifdef SBMPO_BENCH_RENDEZVOUS
@@ -759,12 +771,13 @@ int main(int argc, char** argv) {
         "tolerances 2 m, 0.1 m/s, 10 deg, 1 deg/s; %zu spheres; step %g s (RK4); FclEnvironment, 0.5 m "
         "margin, eq. (10).\nOMPL: SE: R3 x R3 x SO3 x R3, weights 1/20/11.5/115; same propagate() and checks.\n",
         s.name.c_str(), s.spheres.size(), s.settings.step_s);
+    e.seed = 1;
     e.time_limit_s = budget_s;
     e.runs_per_planner = seeds;
     e.total_time_s = since(t_start);
     for (const Series& x : all) e.planners.push_back(to_log(x, true));
     const std::string log = logdir + "/rendezvous_" + s.name + (quick ? "_quick.log" : ".log");
-    if (!bench::write_ompl_log(log, e, std::string("OMPL version ") + OMPL_VERSION))
+    if (!bench::write_ompl_log(log, e, "OMPL version " + ompl_version()))
       std::fprintf(stderr, "cannot write %s\n", log.c_str());
 
     const Summary ssb = summarize(all[0]);
@@ -796,8 +809,9 @@ int main(int argc, char** argv) {
     }
     if (std::isnan(best_ompl)) {
       md += bench::format("\nNo OMPL planner found an exact solution within %g s in any run; the ratio of "
-                          "OMPL's time to sbmpo's is therefore > %g s / %s ms.\n\n",
-                          budget_s, budget_s, ms(ssb.first).c_str());
+                          "OMPL's time to first exact solution over sbmpo's median is therefore > %g s / %s ms "
+                          "= %.3gx.\n\n",
+                          budget_s, budget_s, ms(ssb.first).c_str(), budget_s / ssb.first);
     } else {
       md += bench::format("\nOMPL's best median time to first exact solution / sbmpo's: %.0fx.\n\n",
                           best_ompl / ssb.first);
