@@ -23,12 +23,17 @@ struct control_dim_impl<C, std::void_t<decltype(C::SizeAtCompileTime)>> {
   static constexpr int value = static_cast<int>(C::SizeAtCompileTime);
 };
 template <class C, class = void>
-struct has_fixed_dim : std::false_type {};
+struct has_eigen_size : std::false_type {};
 template <class C>
-struct has_fixed_dim<C, std::void_t<decltype(C::SizeAtCompileTime)>>
+struct has_eigen_size<C, std::void_t<decltype(C::SizeAtCompileTime)>>
     : std::bool_constant<(C::SizeAtCompileTime > 0)> {};
+template <class C, class = void>
+struct has_tuple_size : std::false_type {};
 template <class C>
-struct has_fixed_dim<C, std::void_t<decltype(std::tuple_size<C>::value)>> : std::true_type {};
+struct has_tuple_size<C, std::void_t<decltype(std::tuple_size<C>::value)>> : std::true_type {};
+//! True for fixed-size vectors: Eigen fixed-size matrices and std::array-like types.
+template <class C>
+struct has_fixed_dim : std::bool_constant<has_eigen_size<C>::value || has_tuple_size<C>::value> {};
 }  // namespace detail
 
 //! Compile-time dimension of a fixed-size vector type (Eigen fixed vector or std::array).
