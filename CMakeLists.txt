@@ -30,6 +30,7 @@ option(SBMPO_SANITIZE "Build tests with AddressSanitizer and UndefinedBehaviorSa
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+include(GNUInstallDirs)  # before the targets: their install include directory uses it
 
 # ---- Core: header-only, Eigen only -------------------------------------------------------------
 add_library(sbmpo INTERFACE)
@@ -53,7 +54,6 @@ if(SBMPO_BUILD_FCL)
   endif()
 endif()
 
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(SBMPO_INSTALL_TARGETS sbmpo)
 if(SBMPO_BUILD_FCL)

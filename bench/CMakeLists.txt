@@ -63,6 +63,14 @@ if(SBMPO_HAVE_RENDEZVOUS)
   set_tests_properties(bench_scaling_quick PROPERTIES LABELS bench TIMEOUT 120)
 endif()
 
+# ---- the spacecraft issue's targets, measured in one run (no OMPL needed) ----------------------
+if(SBMPO_HAVE_RENDEZVOUS)
+  sbmpo_bench_exe(targets SOURCES targets.cpp bench_report.cpp LIBS sbmpo::fcl)
+  target_compile_definitions(targets PRIVATE SBMPO_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  add_test(NAME bench_targets_quick COMMAND targets --repeats 1 --layouts 3 --no-results)
+  set_tests_properties(bench_targets_quick PROPERTIES LABELS bench TIMEOUT 180)
+endif()
+
 # ---- sbmpo against OMPL ------------------------------------------------------------------------
 find_package(ompl QUIET CONFIG)
 if(ompl_FOUND OR OMPL_FOUND)

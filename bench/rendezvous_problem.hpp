@@ -9,11 +9,11 @@
 //! benchmarks need no YAML parser:
 //!   (a) section IV start (-101.0, -87.5, -111.2) m at rest, yaw/pitch/roll (-45, -25, 0) deg,
 //!       goal at the origin at rest and aligned; no obstacles; minimum path length.
-//!   (b) the same with the 7 spheres of paper-cluttered.yaml; minimum time.
-//! Goal tolerances: 2 m, 0.1 m/s, 10 deg, 1 deg/s. Planner: 4 s step, heuristic weight 10,
-//! grid 2 m / 0.1 m/s / 20 deg / 2 deg/s, 10^6 nodes, the facade's sampler and analytic
-//! connection. Obstacles: FclEnvironment with a 0.5 m clearance margin and eq. (10) at the
-//! attitude-free deceleration (the CLI's defaults).
+//!   (b) the same with the 7 spheres of sc::paper_clutter(seed) (layout 1 is
+//!       paper-cluttered.yaml); minimum time.
+//! Goal tolerances: the CLI's defaults, 1 m, 0.05 m/s, 5 deg, 0.5 deg/s. Planner: the library's
+//! defaults (RendezvousSettings{}), which the CLI uses too. Obstacles: FclEnvironment with the
+//! CLI's 0.5 m clearance margin and eq. (10) on (both the CLI's defaults).
 //!
 //! OMPL gets exactly this model (same RK4 step) and this checker; see compare.cpp.
 
@@ -64,35 +64,40 @@ inline sc::State paper_start(double distance_m = 0.0) {
   return x;
 }
 
+//! The CLI's default goal: the origin, at rest, aligned, within 1 m, 0.05 m/s, 5 deg, 0.5 deg/s.
 inline sc::GoalRegion paper_goal() {
-  sc::GoalRegion g;  // origin, at rest, aligned
-  g.tolerance.position_m = 2.0;
-  g.tolerance.velocity_mps = 0.1;
-  g.tolerance.attitude_rad = 10.0 * kDeg;
-  g.tolerance.angular_velocity_radps = 1.0 * kDeg;
+  sc::GoalRegion g;
+  g.tolerance.position_m = 1.0;
+  g.tolerance.velocity_mps = 0.05;
+  g.tolerance.attitude_rad = 5.0 * kDeg;
+  g.tolerance.angular_velocity_radps = 0.5 * kDeg;
   return g;
 }
 
-//! The planner settings of the paper-*.yaml scenarios, mapped the way the CLI maps them.
+//! Docking grade (the tolerances of SCPToolbox's rendezvous example): 0.1 m, 0.01 m/s, 1 deg,
+//! 0.01 deg/s.
+inline sc::GoalRegion docking_goal() {
+  sc::GoalRegion g;
+  g.tolerance.position_m = 0.1;
+  g.tolerance.velocity_mps = 0.01;
+  g.tolerance.attitude_rad = 1.0 * kDeg;
+  g.tolerance.angular_velocity_radps = 0.01 * kDeg;
+  return g;
+}
+
+//! The library's (and the CLI's) default planner settings with the given objective.
 inline sc::RendezvousSettings paper_settings(sc::Objective objective) {
   sc::RendezvousSettings s;
   s.objective = objective;
-  s.step_s = 4.0;
-  s.heuristic_weight = 10.0;
-  s.max_nodes = 1000000;
-  s.grid_position_m = 2.0;
-  s.grid_velocity_mps = 0.1;
-  s.grid_quaternion = 0.5 * 20.0 * kDeg;  // a rotation by theta moves q by about theta / 2
-  s.grid_angular_velocity_radps = 2.0 * kDeg;
   return s;
 }
 
-//! The 7 spheres of examples/scenarios/paper-cluttered.yaml.
-inline std::vector<Sphere> paper_spheres() {
-  return {{{-58.92, -46.31, -62.20}, 4.26}, {{-32.47, -24.90, -31.22}, 5.94},
-          {{-45.66, -44.65, -47.52}, 6.83}, {{-83.04, -74.53, -98.46}, 5.97},
-          {{-13.29, -15.25, -19.91}, 8.38}, {{-69.59, -58.18, -77.40}, 5.49},
-          {{-75.82, -64.48, -87.03}, 4.19}};
+//! Clutter layout `seed` of the paper's case (b) (sc::paper_clutter; seed 1 is
+//! examples/scenarios/paper-cluttered.yaml).
+inline std::vector<Sphere> paper_spheres(std::uint64_t seed = 1) {
+  std::vector<Sphere> out;
+  for (const auto& b : sc::paper_clutter(seed)) out.push_back({b.center_m, b.radius_m});
+  return out;
 }
 
 //! `count` spheres in the corridor from `from` to `to` (the scaling sweep): centres at 10-90 %
@@ -127,12 +132,12 @@ inline Rendezvous scenario_a() {
   return s;
 }
 
-inline Rendezvous scenario_b() {
+inline Rendezvous scenario_b(std::uint64_t layout = 1) {
   Rendezvous s;
   s.name = "b_cluttered_min_time";
   s.start = paper_start();
   s.goal = paper_goal();
-  s.spheres = paper_spheres();
+  s.spheres = paper_spheres(layout);
   s.settings = paper_settings(sc::Objective::MinTime);
   return s;
 }

@@ -109,8 +109,8 @@ struct PlannerDefaults {
   static constexpr int max_nodes = kLib.max_nodes;               //!< ~190 B per node plus the grid
   static constexpr double time_budget_s = 60.0;                  //!< wall clock; 0 = none
   static constexpr double heuristic_weight = kLib.heuristic_weight;
-  //! eq. (10) off by default: measured to cost more than it saves here (bench/RESULTS.md).
-  static constexpr bool imminent_collision = false;
+  //! eq. (10): reject sampled vertices that approach an obstacle faster than sqrt(2 a d).
+  static constexpr bool imminent_collision = true;
   static constexpr double clearance_m = 0.5;                     //!< margin added around every obstacle
   static constexpr bool goal_check_on_generation = kLib.goal_check_on_generation;
   static constexpr bool analytic_connection = kLib.analytic_connection;  //!< analytic expansion to the goal

@@ -21,6 +21,9 @@
 //!   bool propagate(const State& x, const Control& u, double dt_s, State& next) const;
 //!   // True when `x` itself is admissible (used for the start state).
 //!   bool is_valid(const State& x) const;
+//!   // Optional: used instead of propagate() for the edges of an analytic connection (Connector),
+//!   // e.g. to skip rules that only concern vertices still to be expanded.
+//!   bool propagate_connection(const State& x, const Control& u, double dt_s, State& next) const;
 //! };
 //! @endcode
 //!
@@ -92,6 +95,14 @@ struct has_propagate<M, S, C,
                               std::declval<const S&>(), std::declval<const C&>(), 0.0,
                               std::declval<S&>())),
                           bool> {};
+
+template <class M, class S, class C, class = void>
+struct has_propagate_connection : std::false_type {};
+template <class M, class S, class C>
+struct has_propagate_connection<M, S, C,
+                                void_t<decltype(std::declval<const M&>().propagate_connection(
+                                    std::declval<const S&>(), std::declval<const C&>(), 0.0,
+                                    std::declval<S&>()))>> : std::true_type {};
 
 template <class M, class S, class = void>
 struct has_is_valid : std::false_type {};

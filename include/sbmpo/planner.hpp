@@ -305,7 +305,12 @@ class Planner {
     double c = 0.0;
     for (int i = 0; i < n; ++i) {
       if (!(conn_dt_[i] > 0.0) || !std::isfinite(conn_dt_[i])) return false;
-      if (!model_.propagate(x, conn_u_[i], conn_dt_[i], conn_x_[i])) return false;
+      bool ok;
+      if constexpr (detail::has_propagate_connection<Model, State, Control>::value)
+        ok = model_.propagate_connection(x, conn_u_[i], conn_dt_[i], conn_x_[i]);
+      else
+        ok = model_.propagate(x, conn_u_[i], conn_dt_[i], conn_x_[i]);
+      if (!ok) return false;
       c += cost_(x, conn_u_[i], conn_x_[i], conn_dt_[i]);
       x = conn_x_[i];
     }

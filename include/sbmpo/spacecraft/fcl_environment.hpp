@@ -507,6 +507,13 @@ class FclEnvironment {
   //! True when the whole edge from `from` to `to` (one step of dt_s seconds) keeps the margin
   //! (see the edge guarantee) and, with eq. (10) on, `to` is not on an imminent collision.
   bool edge_valid(const State& from, const State& to, double dt_s) const noexcept {
+    return edge_collision_free(from, to, dt_s) && imminent_ok(to);
+  }
+
+  //! The geometric part of edge_valid() alone, without eq. (10). Eq. (10) prunes vertices that
+  //! would collide whatever is done next; an analytic connection to the goal is a complete
+  //! trajectory, so only its collisions matter (SpacecraftModel::propagate_connection).
+  bool edge_collision_free(const State& from, const State& to, double dt_s) const noexcept {
     detail::fcl_env::EdgePath path;
     if (!path.init(from, to, dt_s)) return false;
     const double reach = rho_ + options_.clearance_margin_m + path.dev;
@@ -543,7 +550,7 @@ class FclEnvironment {
       const double n2 = to.segment<4>(kQuat).squaredNorm();
       if (!(n2 > 1e-12) || !std::isfinite(n2)) return false;
     }
-    return imminent_ok(to);
+    return true;
   }
 
   // ---- eq. (10) ----------------------------------------------------------------------------

@@ -61,6 +61,12 @@ struct has_state_valid<E, std::void_t<decltype(static_cast<bool>(
                               std::declval<const E&>().state_valid(std::declval<const State&>())))>>
     : std::true_type {};
 template <class E, class = void>
+struct has_edge_collision_free : std::false_type {};
+template <class E>
+struct has_edge_collision_free<E, std::void_t<decltype(static_cast<bool>(std::declval<const E&>().edge_collision_free(
+                                      std::declval<const State&>(), std::declval<const State&>(), 0.0)))>>
+    : std::true_type {};
+template <class E, class = void>
 struct has_edge_valid : std::false_type {};
 template <class E>
 struct has_edge_valid<E, std::void_t<decltype(static_cast<bool>(std::declval<const E&>().edge_valid(
@@ -178,6 +184,21 @@ class SpacecraftModel {
     next = step(x, u, dt_s, options_.substeps);
     if (options_.check_finite && !next.allFinite()) return false;
     return static_cast<bool>(checker_.edge_valid(x, next, dt_s));
+  }
+
+  //! Optional Model member used by the planner for analytic connections: like propagate(), but
+  //! with the checker's collision test alone (edge_collision_free() when it has one), not the
+  //! imminent-collision rule of eq. (10), which is about vertices still to be expanded.
+  bool propagate_connection(const State& x, const Control& u, double dt_s,
+                            State& next) const noexcept {
+    if constexpr (detail::has_edge_collision_free<Checker>::value) {
+      if (error_ != nullptr) return false;
+      next = step(x, u, dt_s, options_.substeps);
+      if (options_.check_finite && !next.allFinite()) return false;
+      return static_cast<bool>(checker_.edge_collision_free(x, next, dt_s));
+    } else {
+      return propagate(x, u, dt_s, next);
+    }
   }
 
   //! Model interface: the start state is finite, has a unit quaternion (within
