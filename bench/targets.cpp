@@ -159,7 +159,7 @@ int main(int argc, char** argv) {
   bench::Rendezvous spt = sp;
   spt.settings.objective = sc::Objective::MinTime;
   bench::SbmpoRendezvous ppt(spt);
-  const Timed tpt = timed_plan(ppt, 1);
+  const Timed tpt = timed_plan(ppt, a.repeats);
 
   // (b) over the seeded layouts, eq. (10) on (default) and off; and without the connection.
   const LayoutStats lb = run_layouts(a.layouts, a.repeats, true, true, nullptr);
@@ -192,7 +192,14 @@ int main(int argc, char** argv) {
   md += format("| docking grade (0.1 m, 0.01 m/s, 1 deg, 0.01 deg/s): (a) plans in <= 50 ms and the replay meets them | - | %s in %.3f ms; replayed with 16x finer RK4: %.1e m, %.1e m/s, %.1e deg, %.1e deg/s | %s |\n",
                td.run.status, td.median_time_ms, ed.position_m, ed.velocity_mps, ed.attitude_rad / kDeg,
                ed.angular_velocity_radps / kDeg, verdict(docking_ok && td.median_time_ms <= 50.0));
-  md += "| throughput >= 3 M node generations / s | - | see `NodeGen` in the microbenchmark table | see there |\n\n";
+  {
+    // Node generations (sample + RK4 step + cost + grid lookup, and heap push when stored) per
+    // second inside a real plan: the sampled search of the uncluttered min-time row below.
+    const double gens = static_cast<double>(tpt.run.iterations) * spt.settings.samples_per_expansion;
+    const double rate = gens / (tpt.median_time_ms * 1e-3);
+    md += format("| throughput >= 3 M node generations / s per core | - | %.2f M/s inside a plan (%.0f generations in %.1f ms: the search-only min-time row below); microbenchmark `BM_NodeGeneration` in the table above | %s |\n\n",
+                 rate * 1e-6, gens, tpt.median_time_ms, verdict(tpt.run.iterations > 0 && rate >= 3e6));
+  }
 
   md += "Without the analytic connection (the paper's steps 1-6 alone):\n\n";
   md += "| run | status | path (m) | duration (s) | plan (ms) | iterations | nodes |\n|---|---|---|---|---|---|---|\n";

@@ -93,6 +93,21 @@ class ImplicitGrid {
     return k;
   }
 
+  //! Hint the cache to load the slot where cell k's probe starts.
+  void prefetch(const CellKey& k) const noexcept {
+#if defined(__GNUC__) || defined(__clang__)
+    __builtin_prefetch(&slots_[k.hash & mask_]);
+#else
+    (void)k;
+#endif
+  }
+  //! The vertex in the first slot of k's probe when its hash matches (without comparing the
+  //! coordinates), else kNone: the occupant probe() will most likely compare against.
+  std::uint32_t first_candidate(const CellKey& k) const noexcept {
+    const Slot& s = slots_[k.hash & mask_];
+    return (s.epoch == epoch_ && s.hash == k.hash) ? s.node : kNone;
+  }
+
   //! The vertex stored for cell k, or kNone. `key_of(node)` must return the CellKey of a
   //! stored vertex (it is called only on a hash match).
   template <class KeyOf>

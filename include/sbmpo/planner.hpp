@@ -77,6 +77,7 @@ class Planner {
     const std::size_t n = static_cast<std::size_t>(p.max_nodes);
     if (pool_.size() < n) pool_.resize(n);
     open_.reserve(n);
+    batch_.resize(static_cast<std::size_t>(p.samples_per_expansion));
     grid_.reserve(p.grid_dims, p.grid_index, p.grid_resolution, n);
     const std::size_t path_cap =
         std::min<std::size_t>(n, static_cast<std::size_t>(p.max_iterations) + 1) + 1 +
@@ -167,7 +168,6 @@ class Planner {
     }
 
     Control u{};
-    State next{};
     std::int64_t connect_deadline = 0;  // with connect_patience: stop looking for better ones here
     while (final_node == ImplicitGrid::kNone) {
       if (best_node_ != ImplicitGrid::kNone &&
@@ -218,20 +218,37 @@ class Planner {
       }
 
       bool full = false;
-      // Steps 2-5: sample, integrate, grid, evaluate.
-      for (int k = 0; k < n_samples; ++k) {
+      // Steps 2-5, in two passes so the memory latency of the grid overlaps the integration:
+      // (1) sample and integrate every child, hash its cell and prefetch the cell's slot and
+      // occupant; (2) look each child up in the grid, in sample order, and store it. The result
+      // is the same as doing both per child: the samples and the insertion order do not change.
+      int m = 0;
+      {
         const Node& parent = pool_[top.node];
-        sampler_(parent.x, top.node, k, n_samples, u);
-        if (!model_.propagate(parent.x, u, dt, next)) {
-          ++r.rejected;
-          continue;
+        for (int k = 0; k < n_samples; ++k) {
+          sampler_(parent.x, top.node, k, n_samples, u);
+          Child& c = batch_[static_cast<std::size_t>(m)];
+          if (!model_.propagate(parent.x, u, dt, c.x)) {
+            ++r.rejected;
+            continue;
+          }
+          c.u = u;
+          c.g = parent.g + cost_(parent.x, u, c.x, dt);
+          c.key = grid_.key(c.x);
+          grid_.prefetch(c.key);
+          ++m;
         }
-        const double g = parent.g + cost_(parent.x, u, next, dt);
-        const CellKey key = grid_.key(next);
-        const std::size_t slot = grid_.probe(key, key_of);
+        for (int i = 0; i < m; ++i) {  // the occupants whose states the lookup will compare
+          const std::uint32_t cand = grid_.first_candidate(batch_[static_cast<std::size_t>(i)].key);
+          if (cand != ImplicitGrid::kNone) prefetch_node(cand);
+        }
+      }
+      for (int i = 0; i < m; ++i) {
+        const Child& c = batch_[static_cast<std::size_t>(i)];
+        const std::size_t slot = grid_.probe(c.key, key_of);
         const std::uint32_t occupant = grid_.occupant(slot);
         if (occupant != ImplicitGrid::kNone) {
-          if (!(g < pool_[occupant].g)) continue;  // not cheaper: keep the occupant
+          if (!(c.g < pool_[occupant].g)) continue;  // not cheaper: keep the occupant
         }
         if (count >= max_nodes) {
           full = true;
@@ -242,19 +259,19 @@ class Planner {
           ++r.replacements;
         }
         Node& child = pool_[count];
-        child.x = next;
-        child.u = u;
-        child.g = g;
-        child.h = heuristic_(next);
+        child.x = c.x;
+        child.u = c.u;
+        child.g = c.g;
+        child.h = heuristic_(c.x);
         child.parent = top.node;
         child.depth = pool_[top.node].depth + 1;
         child.closed = false;
         child.superseded = false;
-        grid_.set(slot, key, count);
-        open_.push({g + w * child.h, child.h, count});
+        grid_.set(slot, c.key, count);
+        open_.push({c.g + w * child.h, child.h, count});
         if (child.h < pool_[best].h) best = count;
         const std::uint32_t id = count++;
-        if (p.goal_check_on_generation && goal.contains(next)) {
+        if (p.goal_check_on_generation && goal.contains(c.x)) {
           final_node = id;
           status = Status::Solved;
           break;
@@ -328,6 +345,22 @@ class Planner {
       best_node_ = id;
     }
     return true;
+  }
+
+  //! One generated child between the two passes of an expansion.
+  struct Child {
+    State x{};
+    Control u{};
+    double g = 0.0;
+    CellKey key{};
+  };
+
+  void prefetch_node(std::uint32_t id) const noexcept {
+#if defined(__GNUC__) || defined(__clang__)
+    __builtin_prefetch(&pool_[id].x);
+#else
+    (void)id;
+#endif
   }
 
   static double seconds_since(std::chrono::steady_clock::time_point t0) noexcept {
@@ -415,6 +448,7 @@ class Planner {
   Params params_{};
   const char* invalid_ = "not configured";
   std::vector<Node> pool_;
+  std::vector<Child> batch_;  //!< the children of one expansion (samples_per_expansion)
   OpenList open_;
   ImplicitGrid grid_;
   ResultType result_;
