@@ -19,17 +19,9 @@ using UnicyclePlanner =
                    sbmpo::models::Unicycle, sbmpo::models::PlanarDistanceHeuristic,
                    sbmpo::models::PlanarDiscGoal, sbmpo::models::PlanarPathLength, UnicycleSampler>;
 
-//! Planner parameters of examples/unicycle_table1.cpp, with the seed given.
+//! Planner parameters of the scenario (Table1Scenario::params), with the seed given.
 inline sbmpo::Params table1_params(std::uint64_t seed) {
-  const sbmpo::models::Table1Scenario sc;
-  sbmpo::Params p;
-  p.step_s = sc.step_s;
-  p.samples_per_expansion = 12;
-  p.max_iterations = 50000;
-  p.max_nodes = 200000;
-  p.seed = seed;
-  p.grid(0, 0, 0.1).grid(1, 1, 0.1).grid(2, 2, 0.2);
-  return p;
+  return sbmpo::models::Table1Scenario{}.params(seed);
 }
 
 //! A planner for Table1Scenario; heap-allocated because it owns its (large) node pool.

@@ -9,13 +9,7 @@ int main() {
   using namespace sbmpo;
   using namespace sbmpo::models;
   const Table1Scenario sc;
-  Params p;
-  p.step_s = sc.step_s;
-  p.samples_per_expansion = 12;
-  p.max_iterations = 50000;
-  p.max_nodes = 200000;
-  p.seed = 7;
-  p.grid(0, 0, 0.1).grid(1, 1, 0.1).grid(2, 2, 0.2);
+  const Params p = sc.params();
   using Sampler = UniformBoxSampler<Unicycle::Control>;
   Planner<Unicycle::State, Unicycle::Control, Unicycle, PlanarDistanceHeuristic, PlanarDiscGoal,
           PlanarPathLength, Sampler>

@@ -11,11 +11,7 @@ using namespace sbmpo::models;
 
 TEST(Unicycle, Table1ScenarioPlansCollisionFree) {
   const Table1Scenario sc;
-  sbmpo::Params p;
-  p.step_s = sc.step_s;
-  p.samples_per_expansion = 12;
-  p.max_nodes = 200000;
-  p.grid(0, 0, 0.1).grid(1, 1, 0.1).grid(2, 2, 0.2);
+  const sbmpo::Params p = sc.params();
   using S = sbmpo::UniformBoxSampler<Unicycle::Control>;
   sbmpo::Planner<Unicycle::State, Unicycle::Control, Unicycle, PlanarDistanceHeuristic, PlanarDiscGoal,
                  PlanarPathLength, S>

@@ -11,6 +11,9 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <cstdint>
+
+#include "sbmpo/params.hpp"
 
 namespace sbmpo::models {
 
@@ -114,6 +117,21 @@ struct Table1Scenario {
   double v_max_mps = 1.0;       //!< forward speed bound, 0 <= v_t <= v_max
   double w_max_radps = 1.2;     //!< turn-rate bound, |v_theta| <= w_max
   double step_s = 0.5;
+
+  //! The planner settings used for this scenario everywhere (example, tests, benchmarks):
+  //! 12 samples, a weight of 1.1 on the straight-line heuristic (weighted A*: the path is within
+  //! 10 % of the sampled graph's optimum), grid cells of 0.1 m and 0.2 rad.
+  sbmpo::Params params(std::uint64_t seed = 7) const {
+    sbmpo::Params p;
+    p.step_s = step_s;
+    p.samples_per_expansion = 12;
+    p.heuristic_weight = 1.1;
+    p.max_iterations = 50000;
+    p.max_nodes = 200000;
+    p.seed = seed;
+    p.grid(0, 0, 0.1).grid(1, 1, 0.1).grid(2, 2, 0.2);
+    return p;
+  }
 
   Table1Scenario() {
     model.x_min_m = 0.0;
