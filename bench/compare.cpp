@@ -87,6 +87,20 @@ struct Run {
   int status = 0;              //!< ompl::base::PlannerStatus::StatusType
 };
 
+//! Run a control planner until its first exact solution or `budget_s`, filling the timing and
+//! outcome fields of `r`.
+ob::PlannerStatus solve_until_exact(oc::SimpleSetup& ss, double budget_s, Run& r) {
+  const auto t0 = Clock::now();
+  const ob::PlannerStatus st = ss.solve(ob::plannerOrTerminationCondition(
+      ob::timedPlannerTerminationCondition(budget_s),
+      ob::exactSolnPlannerTerminationCondition(ss.getProblemDefinition())));
+  r.time_s = since(t0);
+  r.exact = ss.haveExactSolutionPath();
+  r.approximate = !r.exact && ss.haveSolutionPath();
+  if (r.exact) r.first_s = r.time_s;
+  return st;
+}
+
 struct Series {
   std::string name;      //!< OMPL log planner name
   std::string label;     //!< table label
@@ -287,14 +301,7 @@ Run run_unicycle_control(double budget_s) {
   ss.setPlanner(planner);
   ss.setup();
   Run r;
-  const auto t0 = Clock::now();
-  const ob::PlannerStatus st = ss.solve(ob::plannerOrTerminationCondition(
-      ob::timedPlannerTerminationCondition(budget_s),
-      ob::exactSolnPlannerTerminationCondition(ss.getProblemDefinition())));
-  r.time_s = since(t0);
-  r.exact = ss.haveExactSolutionPath();
-  r.approximate = !r.exact && ss.haveSolutionPath();
-  if (r.exact) r.first_s = r.time_s;
+  const ob::PlannerStatus st = solve_until_exact(ss, budget_s, r);
   if (ss.haveSolutionPath()) {
     oc::PathControl path = ss.getSolutionPath();
     path.interpolate();  // one state per 0.5 s step: eq. (1) moves on straight segments
@@ -495,14 +502,7 @@ Run run_rendezvous_ompl(const bench::Rendezvous& s, OmplPlanner which, double bu
   ss.setPlanner(planner);
   ss.setup();
   Run r;
-  const auto t0 = Clock::now();
-  const ob::PlannerStatus st = ss.solve(ob::plannerOrTerminationCondition(
-      ob::timedPlannerTerminationCondition(budget_s),
-      ob::exactSolnPlannerTerminationCondition(ss.getProblemDefinition())));
-  r.time_s = since(t0);
-  r.exact = ss.haveExactSolutionPath();
-  r.approximate = !r.exact && ss.haveSolutionPath();
-  if (r.exact) r.first_s = r.time_s;
+  const ob::PlannerStatus st = solve_until_exact(ss, budget_s, r);
   if (ss.haveSolutionPath()) {
     oc::PathControl path = ss.getSolutionPath();
     path.interpolate();
