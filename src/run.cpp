@@ -33,38 +33,6 @@ sc::SpacecraftParams to_params(const SpacecraftSpec& s) {
 
 sc::Quat to_quat(const Eigen::Quaterniond& q) { return sc::Quat(q.w(), q.x(), q.y(), q.z()); }
 
-sc::RendezvousSettings to_settings(const PlannerSettings& ps) {
-  sc::RendezvousSettings r;
-  switch (ps.objective) {
-    case Objective::MinTime: r.objective = sc::Objective::MinTime; break;
-    case Objective::MinDistance: r.objective = sc::Objective::MinDistance; break;
-    case Objective::MinFuel: r.objective = sc::Objective::MinFuel; break;
-  }
-  switch (ps.sampler) {
-    case SamplerKind::Uniform: r.sampler = sc::SamplerKind::Uniform; break;
-    case SamplerKind::Halton: r.sampler = sc::SamplerKind::Halton; break;
-    case SamplerKind::CornersUniform: r.sampler = sc::SamplerKind::CornersUniform; break;
-  }
-  r.step_s = ps.step_s;
-  r.samples_per_expansion = ps.samples_per_expansion;
-  r.corner_samples = ps.corner_samples;
-  r.seed = ps.seed;
-  r.grid_position_m = ps.grid_position_m;
-  r.grid_velocity_mps = ps.grid_velocity_mps;
-  // A rotation by theta moves the quaternion components by about theta / 2.
-  r.grid_quaternion = 0.5 * ps.grid_attitude_rad;
-  r.grid_angular_velocity_radps = ps.grid_angular_velocity_radps;
-  r.max_iterations = ps.max_iterations;
-  r.max_nodes = ps.max_nodes;
-  r.time_budget_s = ps.time_budget_s;
-  r.heuristic_weight = ps.heuristic_weight;
-  r.goal_check_on_generation = ps.goal_check_on_generation;
-  r.analytic_connection = ps.analytic_connection;
-  r.connect_every = ps.connect_every;
-  r.connect_patience = ps.connect_patience;
-  return r;
-}
-
 sc::GoalRegion to_goal(const Scenario& s) {
   sc::GoalRegion g;
   g.position_m = s.goal.position_m;
@@ -143,7 +111,7 @@ PlanOutcome run_plan(const Scenario& s, const ProgressFn& progress) {
     if (!err.empty()) return invalid(o.key_path, err);
   }
   auto planner = std::make_unique<sc::RendezvousPlanner<sc::FclEnvironment>>();
-  if (planner->configure(craft, to_goal(s), std::move(env), to_settings(s.planner)) !=
+  if (planner->configure(craft, to_goal(s), std::move(env), s.planner) !=
       sbmpo::Status::Solved) {
     const char* bad = planner->invalid_parameter();
     return invalid("planner", std::string("the planner rejects parameter '") + (bad ? bad : "?") + "'");

@@ -511,8 +511,9 @@ PlannerSettings read_planner(const Reader& rd, const Item& it) {
     const Item ad = rd.child(g, "attitude_deg"), ar = rd.child(g, "attitude_rad");
     if (Reader::present(ad) && Reader::present(ar))
       rd.fail(g.path, "give either attitude_deg or attitude_rad, not both");
-    if (Reader::present(ad)) p.grid_attitude_rad = rd.positive(ad) * kDeg;
-    if (Reader::present(ar)) p.grid_attitude_rad = rd.positive(ar);
+    // A rotation by theta moves the quaternion components by about theta / 2.
+    if (Reader::present(ad)) p.grid_quaternion = 0.5 * rd.positive(ad) * kDeg;
+    if (Reader::present(ar)) p.grid_quaternion = 0.5 * rd.positive(ar);
     const Item wd = rd.child(g, "angular_velocity_deg_s"), wr = rd.child(g, "angular_velocity_rad_s");
     if (Reader::present(wd) && Reader::present(wr))
       rd.fail(g.path, "give either angular_velocity_deg_s or angular_velocity_rad_s, not both");

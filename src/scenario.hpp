@@ -40,8 +40,9 @@ class ScenarioError : public std::runtime_error {
   int line_, column_;
 };
 
-enum class Objective { MinTime, MinDistance, MinFuel };
-enum class SamplerKind { Uniform, Halton, CornersUniform };
+//! The library's enums (sbmpo/spacecraft/rendezvous.hpp), named as the YAML names them.
+using Objective = spacecraft::Objective;
+using SamplerKind = spacecraft::SamplerKind;
 
 const char* to_string(Objective o) noexcept;
 const char* to_string(SamplerKind s) noexcept;
@@ -90,55 +91,21 @@ struct Obstacle {
 
 const char* to_string(Obstacle::Kind k) noexcept;
 
-//! Planner settings (`planner:` block). Every field has a default, kept in PlannerDefaults and
-//! taken from the library's RendezvousSettings, so the CLI and the C++ facade plan alike.
+//! The defaults the CLI adds to the library's (spacecraft::RendezvousSettings{} holds the rest).
 struct PlannerDefaults {
-  static constexpr spacecraft::RendezvousSettings kLib{};
-  static constexpr Objective objective = Objective::MinTime;
-  static constexpr double step_s = kLib.step_s;                  //!< each edge holds one control this long
-  static constexpr int samples_per_expansion = kLib.samples_per_expansion;  //!< controls per expansion
-  static constexpr SamplerKind sampler = SamplerKind::CornersUniform;
-  static constexpr int corner_samples = kLib.corner_samples;     //!< corners+uniform: how many are corners
-  static constexpr std::uint64_t seed = kLib.seed;
-  static constexpr double grid_position_m = kLib.grid_position_m;
-  static constexpr double grid_velocity_mps = kLib.grid_velocity_mps;
-  //! A rotation by theta moves the quaternion components by about theta / 2.
-  static constexpr double grid_attitude_rad = 2.0 * kLib.grid_quaternion;
-  static constexpr double grid_angular_velocity_radps = kLib.grid_angular_velocity_radps;
-  static constexpr int max_iterations = kLib.max_iterations;
-  static constexpr int max_nodes = kLib.max_nodes;               //!< ~190 B per node plus the grid
-  static constexpr double time_budget_s = 60.0;                  //!< wall clock; 0 = none
-  static constexpr double heuristic_weight = kLib.heuristic_weight;
+  static constexpr double time_budget_s = 60.0;   //!< wall clock; 0 = none (the library: none)
   //! eq. (10): reject sampled vertices that approach an obstacle faster than sqrt(2 a d).
   static constexpr bool imminent_collision = true;
-  static constexpr double clearance_m = 0.5;                     //!< margin added around every obstacle
-  static constexpr bool goal_check_on_generation = kLib.goal_check_on_generation;
-  static constexpr bool analytic_connection = kLib.analytic_connection;  //!< analytic expansion to the goal
-  static constexpr int connect_every = kLib.connect_every;
-  static constexpr int connect_patience = kLib.connect_patience;
+  static constexpr double clearance_m = 0.5;      //!< margin kept around every obstacle, m
 };
 
-struct PlannerSettings {
-  Objective objective = PlannerDefaults::objective;
-  double step_s = PlannerDefaults::step_s;
-  int samples_per_expansion = PlannerDefaults::samples_per_expansion;
-  SamplerKind sampler = PlannerDefaults::sampler;
-  int corner_samples = PlannerDefaults::corner_samples;
-  std::uint64_t seed = PlannerDefaults::seed;
-  double grid_position_m = PlannerDefaults::grid_position_m;
-  double grid_velocity_mps = PlannerDefaults::grid_velocity_mps;
-  double grid_attitude_rad = PlannerDefaults::grid_attitude_rad;
-  double grid_angular_velocity_radps = PlannerDefaults::grid_angular_velocity_radps;
-  int max_iterations = PlannerDefaults::max_iterations;
-  int max_nodes = PlannerDefaults::max_nodes;
-  double time_budget_s = PlannerDefaults::time_budget_s;
-  double heuristic_weight = PlannerDefaults::heuristic_weight;
+//! The `planner:` block: the library's RendezvousSettings (everything the planner itself takes,
+//! with the library's defaults) plus what the CLI sets up around it, the obstacle environment's
+//! clearance and eq. (10) switch. The only default that differs is the wall-clock budget.
+struct PlannerSettings : spacecraft::RendezvousSettings {
+  PlannerSettings() { time_budget_s = PlannerDefaults::time_budget_s; }
   bool imminent_collision = PlannerDefaults::imminent_collision;
   double clearance_m = PlannerDefaults::clearance_m;
-  bool goal_check_on_generation = PlannerDefaults::goal_check_on_generation;
-  bool analytic_connection = PlannerDefaults::analytic_connection;
-  int connect_every = PlannerDefaults::connect_every;
-  int connect_patience = PlannerDefaults::connect_patience;
 };
 
 struct Scenario {

@@ -29,16 +29,18 @@ std::string error_of(const std::string& y) {
 
 TEST(ScenarioParser, MinimalTakesEveryDefault) {
   const Scenario s = parse("start: {position: [-20, 10, 5]}\ngoal: {position: [0, 0, 0]}\n");
-  using D = sbmpo::cli::PlannerDefaults;
+  const sbmpo::spacecraft::RendezvousSettings D{};  // the library's defaults
   EXPECT_EQ(s.name, "s");
   EXPECT_DOUBLE_EQ(s.spacecraft.mass_kg, 100.0);
   EXPECT_DOUBLE_EQ(s.spacecraft.inertia_kgm2(1, 1), 16.67);
   EXPECT_DOUBLE_EQ(s.spacecraft.max_torque_Nm[2], 0.055);
-  EXPECT_EQ(s.planner.objective, D::objective);
-  EXPECT_DOUBLE_EQ(s.planner.step_s, D::step_s);
-  EXPECT_EQ(s.planner.samples_per_expansion, D::samples_per_expansion);
-  EXPECT_EQ(s.planner.max_nodes, D::max_nodes);
-  EXPECT_DOUBLE_EQ(s.planner.grid_attitude_rad, D::grid_attitude_rad);
+  EXPECT_EQ(s.planner.objective, D.objective);
+  EXPECT_DOUBLE_EQ(s.planner.step_s, D.step_s);
+  EXPECT_EQ(s.planner.samples_per_expansion, D.samples_per_expansion);
+  EXPECT_EQ(s.planner.max_nodes, D.max_nodes);
+  EXPECT_DOUBLE_EQ(s.planner.grid_quaternion, D.grid_quaternion);
+  EXPECT_DOUBLE_EQ(s.planner.time_budget_s, sbmpo::cli::PlannerDefaults::time_budget_s);
+  EXPECT_EQ(s.planner.imminent_collision, sbmpo::cli::PlannerDefaults::imminent_collision);
   EXPECT_DOUBLE_EQ(s.tolerance.position_m, 1.0);
   EXPECT_TRUE(s.obstacles.empty());
   EXPECT_TRUE(s.start.velocity_mps.isZero());
@@ -54,7 +56,7 @@ TEST(ScenarioParser, UnitsAreConvertedToSi) {
   EXPECT_NEAR(s.start.angular_velocity_radps[2], -kPi / 2, 1e-15);
   EXPECT_NEAR(s.tolerance.attitude_rad, kPi / 2, 1e-15);
   EXPECT_NEAR(s.tolerance.angular_velocity_radps, kPi / 10, 1e-15);
-  EXPECT_NEAR(s.planner.grid_attitude_rad, kPi / 4, 1e-15);
+  EXPECT_NEAR(s.planner.grid_quaternion, 0.5 * kPi / 4, 1e-15);  // a rotation moves q by half
   EXPECT_DOUBLE_EQ(s.planner.grid_angular_velocity_radps, 0.2);
 }
 
