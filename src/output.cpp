@@ -247,11 +247,6 @@ void write_file_atomically(const std::string& path,
   const int fd = ::mkstemp(name.data());
   if (fd < 0) throw OutputError("cannot write '" + path + "': " + errno_text(errno));
   const std::string tmp(name.data());
-  // mkstemp creates 0600; give the file the usual permissions (0666 minus the umask).
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
-
   std::size_t off = 0;
   while (off < data.size()) {
     const ssize_t n = ::write(fd, data.data() + off, data.size() - off);
@@ -264,21 +259,12 @@ void write_file_atomically(const std::string& path,
     }
     off += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+  if (::close(fd) != 0) {
     const int e = errno;
     ::unlink(tmp.c_str());
     throw OutputError("cannot write '" + path + "': " + errno_text(e));
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e = errno;
-    ::unlink(tmp.c_str());
-    throw OutputError("cannot write '" + path + "': " + errno_text(e));
-  }
-  const int dfd = ::open(directory_of(path).c_str(), O_RDONLY | O_DIRECTORY);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
+  commit_temp(tmp, path);  // permissions, fsync, rename, fsync of the directory
 }
 
 bool remove_stale(const std::string& path, std::string* error) {
