@@ -65,25 +65,10 @@ inline sc::State paper_start(double distance_m = 0.0) {
 }
 
 //! The CLI's default goal: the origin, at rest, aligned, within 1 m, 0.05 m/s, 5 deg, 0.5 deg/s.
-inline sc::GoalRegion paper_goal() {
-  sc::GoalRegion g;
-  g.tolerance.position_m = 1.0;
-  g.tolerance.velocity_mps = 0.05;
-  g.tolerance.attitude_rad = 5.0 * kDeg;
-  g.tolerance.angular_velocity_radps = 0.5 * kDeg;
-  return g;
-}
+inline sc::GoalRegion paper_goal() { return sc::paper_goal(sc::standard_tolerance()); }
 
-//! Docking grade (the tolerances of SCPToolbox's rendezvous example): 0.1 m, 0.01 m/s, 1 deg,
-//! 0.01 deg/s.
-inline sc::GoalRegion docking_goal() {
-  sc::GoalRegion g;
-  g.tolerance.position_m = 0.1;
-  g.tolerance.velocity_mps = 0.01;
-  g.tolerance.attitude_rad = 1.0 * kDeg;
-  g.tolerance.angular_velocity_radps = 0.01 * kDeg;
-  return g;
-}
+//! Docking grade: 0.1 m, 0.01 m/s, 1 deg, 0.01 deg/s.
+inline sc::GoalRegion docking_goal() { return sc::paper_goal(sc::docking_tolerance()); }
 
 //! The library's (and the CLI's) default planner settings with the given objective.
 inline sc::RendezvousSettings paper_settings(sc::Objective objective) {

@@ -6,14 +6,9 @@
 
 using namespace sbmpo::spacecraft;
 
-static void run(Objective obj, const char* name, double tol_pos, double tol_vel, double tol_att_deg,
-                double tol_rate_deg_s) {
-  GoalRegion goal;
+static void run(Objective obj, const char* name, const GoalRegion::Tolerance& tolerance) {
+  const GoalRegion goal = paper_goal(tolerance);
   const double d = 3.14159265358979323846 / 180.0;
-  goal.tolerance.position_m = tol_pos;
-  goal.tolerance.velocity_mps = tol_vel;
-  goal.tolerance.attitude_rad = tol_att_deg * d;
-  goal.tolerance.angular_velocity_radps = tol_rate_deg_s * d;
   RendezvousSettings s;
   s.objective = obj;
   RendezvousPlanner<> planner;
@@ -34,10 +29,10 @@ static void run(Objective obj, const char* name, double tol_pos, double tol_vel,
 
 int main() {
   std::printf("paper, uncluttered min distance: 174.02 m in 483 ms\n");
-  run(Objective::MinDistance, "(a) min distance, default tolerance", 1.0, 0.05, 5.0, 0.5);
-  run(Objective::MinDistance, "(a) min distance, docking grade", 0.1, 0.01, 1.0, 0.01);
-  run(Objective::MinTime, "min time, default tolerance", 1.0, 0.05, 5.0, 0.5);
-  run(Objective::MinTime, "min time, docking grade", 0.1, 0.01, 1.0, 0.01);
-  run(Objective::MinFuel, "min fuel, docking grade", 0.1, 0.01, 1.0, 0.01);
+  run(Objective::MinDistance, "(a) min distance, default tolerance", standard_tolerance());
+  run(Objective::MinDistance, "(a) min distance, docking grade", docking_tolerance());
+  run(Objective::MinTime, "min time, default tolerance", standard_tolerance());
+  run(Objective::MinTime, "min time, docking grade", docking_tolerance());
+  run(Objective::MinFuel, "min fuel, docking grade", docking_tolerance());
   return 0;
 }

@@ -68,10 +68,10 @@ struct StateSpec {
 
 //! Half-widths of the goal region around `Scenario::goal`.
 struct GoalTolerance {
-  double position_m = 1.0;
-  double velocity_mps = 0.05;
-  double attitude_rad = 5.0 * 3.14159265358979323846 / 180.0;
-  double angular_velocity_radps = 0.5 * 3.14159265358979323846 / 180.0;
+  double position_m = spacecraft::standard_tolerance().position_m;
+  double velocity_mps = spacecraft::standard_tolerance().velocity_mps;
+  double attitude_rad = spacecraft::standard_tolerance().attitude_rad;
+  double angular_velocity_radps = spacecraft::standard_tolerance().angular_velocity_radps;
 };
 
 //! One obstacle. Which fields matter depends on `kind`.

@@ -14,8 +14,6 @@ namespace sc = sbmpo::spacecraft;
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
 // Distance from an axis-aligned (body-frame) box of half extents h, centred at p with rotation R
 // (body to target), to a sphere (c, r): the closest box point to c, minus r.
 double box_sphere_distance(const Eigen::Vector3d& p, const Eigen::Matrix3d& R, const Eigen::Vector3d& h,
@@ -70,14 +68,7 @@ Checked plan_and_check(const std::vector<sc::SphereObstacle>& spheres, const sc:
   return out;
 }
 
-sc::GoalRegion default_goal() {
-  sc::GoalRegion g;
-  g.tolerance.position_m = 1.0;
-  g.tolerance.velocity_mps = 0.05;
-  g.tolerance.attitude_rad = 5.0 * kDeg;
-  g.tolerance.angular_velocity_radps = 0.5 * kDeg;
-  return g;
-}
+sc::GoalRegion default_goal() { return sc::paper_goal(sc::standard_tolerance()); }
 
 }  // namespace
 
@@ -96,11 +87,7 @@ TEST(RendezvousPlans, ClutteredLayoutsAreCollisionFreeAndArrive) {
 }
 
 TEST(RendezvousPlans, UnclutteredMinimumDistanceAtDockingGrade) {
-  sc::GoalRegion g;
-  g.tolerance.position_m = 0.1;
-  g.tolerance.velocity_mps = 0.01;
-  g.tolerance.attitude_rad = 1.0 * kDeg;
-  g.tolerance.angular_velocity_radps = 0.01 * kDeg;
+  const sc::GoalRegion g = sc::paper_goal(sc::docking_tolerance());
   const Checked c = plan_and_check({}, g, sc::Objective::MinDistance);
   ASSERT_TRUE(c.solved);
   EXPECT_TRUE(c.final_in_goal);

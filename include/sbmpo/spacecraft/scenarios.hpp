@@ -18,6 +18,7 @@
 
 #include "sbmpo/rng.hpp"
 #include "sbmpo/spacecraft/attitude.hpp"
+#include "sbmpo/spacecraft/goal.hpp"
 #include "sbmpo/spacecraft/state.hpp"
 
 namespace sbmpo::spacecraft {
@@ -30,6 +31,27 @@ inline State paper_start_state() {
   const double d = 3.14159265358979323846 / 180.0;
   s.segment<4>(kQuat) = quat_from_euler_zyx_rad(-45.0 * d, -25.0 * d, 0.0);
   return s;
+}
+
+//! The rendezvous tolerances used by the CLI's defaults, the benchmarks and the examples:
+//! 1 m, 0.05 m/s, 5 deg, 0.5 deg/s.
+constexpr GoalRegion::Tolerance standard_tolerance() noexcept {
+  constexpr double deg = 3.14159265358979323846 / 180.0;
+  return GoalRegion::Tolerance{1.0, 0.05, 5.0 * deg, 0.5 * deg};
+}
+
+//! Docking grade (the tolerances of SCPToolbox's rendezvous example): 0.1 m, 0.01 m/s, 1 deg,
+//! 0.01 deg/s.
+constexpr GoalRegion::Tolerance docking_tolerance() noexcept {
+  constexpr double deg = 3.14159265358979323846 / 180.0;
+  return GoalRegion::Tolerance{0.1, 0.01, 1.0 * deg, 0.01 * deg};
+}
+
+//! The paper's goal (the target origin, at rest and aligned) with the given tolerances.
+inline GoalRegion paper_goal(const GoalRegion::Tolerance& tolerance = standard_tolerance()) {
+  GoalRegion g;
+  g.tolerance = tolerance;
+  return g;
 }
 
 struct SphereObstacle {
