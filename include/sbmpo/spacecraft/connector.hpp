@@ -351,7 +351,7 @@ class RendezvousConnector {
   int cap_ = 0, n_ = 0;
   bool sync_now_ = true;
   std::uint32_t attempt_ = 0;
-  State x_;
+  State x_ = State::Zero();
 };
 
 }  // namespace sbmpo::spacecraft
