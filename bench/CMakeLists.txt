@@ -3,18 +3,11 @@
 #       ctest -L bench
 #   - scaling: planning time and node count vs obstacles, distance and samples (needs sbmpo::fcl)
 #   - compare: sbmpo against OMPL on the same problems (needs OMPL; Debian's libompl-dev)
-# Targets whose headers are missing (work in progress elsewhere in the tree) are skipped, so the
-# build never breaks on them.
 include(SbmpoWarnings)
 
-set(SBMPO_INC ${PROJECT_SOURCE_DIR}/include/sbmpo)
-set(SBMPO_HAVE_SPACECRAFT OFF)
-if(EXISTS ${SBMPO_INC}/spacecraft/model.hpp AND EXISTS ${SBMPO_INC}/spacecraft/heuristics.hpp
-   AND EXISTS ${SBMPO_INC}/spacecraft/rendezvous.hpp)
-  set(SBMPO_HAVE_SPACECRAFT ON)
-endif()
+set(SBMPO_HAVE_SPACECRAFT ON)
 set(SBMPO_HAVE_RENDEZVOUS OFF)
-if(SBMPO_HAVE_SPACECRAFT AND TARGET sbmpo::fcl AND EXISTS ${SBMPO_INC}/spacecraft/fcl_environment.hpp)
+if(TARGET sbmpo::fcl)
   set(SBMPO_HAVE_RENDEZVOUS ON)
 endif()
 

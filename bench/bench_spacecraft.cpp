@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "sbmpo/sbmpo.hpp"
-#include "sbmpo/spacecraft/heuristics.hpp"
-#include "sbmpo/spacecraft/model.hpp"
+#include "sbmpo/spacecraft/guidance/heuristics.hpp"
+#include "sbmpo/spacecraft/dynamics/model.hpp"
 #include "sbmpo/spacecraft/rendezvous.hpp"
 
 namespace {

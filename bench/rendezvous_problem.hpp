@@ -25,8 +25,8 @@
 #include <vector>
 
 #include "sbmpo/rng.hpp"
-#include "sbmpo/spacecraft/fcl_environment.hpp"
-#include "sbmpo/spacecraft/imminent_collision.hpp"
+#include "sbmpo/spacecraft/constraints/fcl_environment.hpp"
+#include "sbmpo/spacecraft/constraints/imminent_collision.hpp"
 #include "sbmpo/spacecraft/rendezvous.hpp"
 
 namespace bench {

@@ -1,6 +1,6 @@
 //! @file run.cpp
 //! run_plan(): a Scenario into the rendezvous facade (include/sbmpo/spacecraft/rendezvous.hpp)
-//! with the FCL obstacle environment (include/sbmpo/spacecraft/fcl_environment.hpp). This is
+//! with the FCL obstacle environment (include/sbmpo/spacecraft/constraints/fcl_environment.hpp). This is
 //! the only place where the CLI touches the planner.
 
 #include "run.hpp"
@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "sbmpo/spacecraft/fcl_environment.hpp"
-#include "sbmpo/spacecraft/imminent_collision.hpp"
+#include "sbmpo/spacecraft/constraints/fcl_environment.hpp"
+#include "sbmpo/spacecraft/constraints/imminent_collision.hpp"
 #include "sbmpo/spacecraft/rendezvous.hpp"
 
 namespace sbmpo::cli {

@@ -1,7 +1,7 @@
 // Uses the installed sbmpo::fcl target: plans around one sphere with the box spacecraft.
 #include <cstdio>
 
-#include "sbmpo/spacecraft/fcl_environment.hpp"
+#include "sbmpo/spacecraft/constraints/fcl_environment.hpp"
 #include "sbmpo/spacecraft/rendezvous.hpp"
 
 int main() {

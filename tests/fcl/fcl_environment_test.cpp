@@ -1,6 +1,6 @@
 // FclEnvironment: hit/miss per obstacle type, attitude, margin, tunnelling, and agreement of
 // the broad phase + exact tests with a brute-force pure-FCL check on random edges.
-#include "sbmpo/spacecraft/fcl_environment.hpp"
+#include "sbmpo/spacecraft/constraints/fcl_environment.hpp"
 
 #include <atomic>
 #include <cmath>

@@ -1,5 +1,5 @@
 // Eq. (10) imminent-collision rule: the Eigen-only helpers and its use in FclEnvironment.
-#include "sbmpo/spacecraft/imminent_collision.hpp"
+#include "sbmpo/spacecraft/constraints/imminent_collision.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "sbmpo/spacecraft/fcl_environment.hpp"
+#include "sbmpo/spacecraft/constraints/fcl_environment.hpp"
 
 namespace {
 

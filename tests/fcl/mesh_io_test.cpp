@@ -1,5 +1,5 @@
 // Mesh loading: ASCII STL, binary STL, OBJ, and the error strings for bad input.
-#include "sbmpo/spacecraft/mesh_io.hpp"
+#include "sbmpo/io/mesh_io.hpp"
 
 #include <cstdint>
 #include <filesystem>

@@ -7,7 +7,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "sbmpo/spacecraft/fcl_environment.hpp"
+#include "sbmpo/spacecraft/constraints/fcl_environment.hpp"
 #include "sbmpo/spacecraft/rendezvous.hpp"
 
 namespace sc = sbmpo::spacecraft;

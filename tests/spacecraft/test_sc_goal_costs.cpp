@@ -7,9 +7,9 @@
 #include <gtest/gtest.h>
 
 #include "sbmpo/spacecraft/attitude.hpp"
-#include "sbmpo/spacecraft/costs.hpp"
+#include "sbmpo/spacecraft/guidance/costs.hpp"
 #include "sbmpo/spacecraft/goal.hpp"
-#include "sbmpo/spacecraft/model.hpp"
+#include "sbmpo/spacecraft/dynamics/model.hpp"
 
 namespace sc = sbmpo::spacecraft;
 using sc::Control;

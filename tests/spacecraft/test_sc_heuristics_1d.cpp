@@ -17,7 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "sbmpo/models/bang_bang.hpp"
-#include "sbmpo/spacecraft/heuristics.hpp"
+#include "sbmpo/spacecraft/guidance/heuristics.hpp"
 
 namespace sc = sbmpo::spacecraft;
 using sbmpo::bang_bang_min_time;

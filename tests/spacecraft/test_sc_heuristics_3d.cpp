@@ -15,8 +15,8 @@
 #include "sbmpo/models/bang_bang.hpp"
 #include "sbmpo/spacecraft/attitude.hpp"
 #include "sbmpo/spacecraft/goal.hpp"
-#include "sbmpo/spacecraft/heuristics.hpp"
-#include "sbmpo/spacecraft/model.hpp"
+#include "sbmpo/spacecraft/guidance/heuristics.hpp"
+#include "sbmpo/spacecraft/dynamics/model.hpp"
 
 namespace sc = sbmpo::spacecraft;
 using sc::Control;

@@ -12,10 +12,10 @@
 #include "sbmpo/concepts.hpp"
 #include "sbmpo/samplers.hpp"
 #include "sbmpo/spacecraft/attitude.hpp"
-#include "sbmpo/spacecraft/costs.hpp"
+#include "sbmpo/spacecraft/guidance/costs.hpp"
 #include "sbmpo/spacecraft/goal.hpp"
-#include "sbmpo/spacecraft/heuristics.hpp"
-#include "sbmpo/spacecraft/model.hpp"
+#include "sbmpo/spacecraft/guidance/heuristics.hpp"
+#include "sbmpo/spacecraft/dynamics/model.hpp"
 #include "sbmpo/spacecraft/params.hpp"
 
 namespace sc = sbmpo::spacecraft;

@@ -15,52 +15,18 @@
 #include "sbmpo/planner.hpp"
 #include "sbmpo/samplers.hpp"
 #include "sbmpo/spacecraft/attitude.hpp"
-#include "sbmpo/spacecraft/connector.hpp"
-#include "sbmpo/spacecraft/costs.hpp"
+#include "sbmpo/spacecraft/guidance/connector.hpp"
+#include "sbmpo/spacecraft/guidance/costs.hpp"
 #include "sbmpo/spacecraft/goal.hpp"
-#include "sbmpo/spacecraft/heuristics.hpp"
-#include "sbmpo/spacecraft/model.hpp"
+#include "sbmpo/spacecraft/guidance/heuristics.hpp"
+#include "sbmpo/spacecraft/dynamics/model.hpp"
 #include "sbmpo/spacecraft/params.hpp"
+#include "sbmpo/spacecraft/problem.hpp"
 #include "sbmpo/spacecraft/scenarios.hpp"
+#include "sbmpo/spacecraft/settings.hpp"
 #include "sbmpo/spacecraft/state.hpp"
 
 namespace sbmpo::spacecraft {
-
-enum class SamplerKind {
-  Uniform,         //!< seeded uniform random over the thrust and torque boxes
-  Halton,          //!< low-discrepancy, shifted per vertex
-  CornersUniform,  //!< the bang-bang corners of the thrust box (torque 0 or a torque corner), then uniform
-};
-
-//! Every planner setting, with its default. Units in the names. The defaults are the tuning
-//! measured in bench/RESULTS.md (scenario (b): 20 seeded clutter layouts).
-struct RendezvousSettings {
-  Objective objective = Objective::MinTime;
-  double step_s = 5.0;               //!< each sampled edge holds one control this long, s
-  int samples_per_expansion = 24;    //!< controls sampled per expanded vertex
-  SamplerKind sampler = SamplerKind::CornersUniform;
-  int corner_samples = 8;            //!< CornersUniform: how many of the samples are corners
-  std::uint64_t seed = 1;
-  double grid_position_m = 2.0;      //!< implicit-grid cell size of r (each axis), m
-  double grid_velocity_mps = 0.05;   //!< of v, m/s (about a_max x step: one step moves one cell)
-  double grid_quaternion = 0.2;      //!< of each quaternion component (dimensionless; ~23 deg)
-  double grid_angular_velocity_radps = 0.05;  //!< of omega, rad/s
-  int max_iterations = 200000;
-  int max_nodes = 300000;
-  double time_budget_s = 0.0;        //!< wall clock; 0 = none
-  double heuristic_weight = 1.0;     //!< f = g + w h (w > 1: weighted A*, documented as such)
-  //! Heuristic acceleration bounds of the body aligned with the target frame (tighter, but only
-  //! near-optimistic when the body rotates; see MinTimeOptions / MinDistanceOptions).
-  bool heuristic_assume_aligned = false;
-  bool synchronize_axes = true;      //!< min-time connection: straight, time-synchronised axes
-  bool goal_check_on_generation = true;
-  bool analytic_connection = true;   //!< try RendezvousConnector on selected vertices
-  int connect_every = 1;             //!< ... on every N-th expansion
-  int connect_patience = 0;          //!< expansions spent looking for a cheaper connection
-  double connect_max_distance_m = std::numeric_limits<double>::infinity();
-  double cruise_speed_mps = 0.0;     //!< straight-line connections: cruise cap (0 = none)
-  ModelOptions model{};              //!< RK4 sub-steps and guards
-};
 
 //! The sampler behind SamplerKind, switched at run time without virtual calls.
 class RendezvousSampler {
@@ -244,6 +210,18 @@ class RendezvousPlanner {
     return st;
   }
 
+  //! Configure for a whole Problem with the obstacle environment `checker` built from it
+  //! (allocates). Returns the offending field, named as the YAML names it.
+  ProblemError configure(const Problem& problem, Checker checker) {
+    if (ProblemError e = problem.validate()) return e;
+    if (configure(problem.spacecraft, problem.goal, std::move(checker), problem.planner) != Status::Solved)
+      return ProblemError{std::string("planner.") + (invalid_ ? invalid_ : "?"), "is not usable"};
+    start_ = problem.start;
+    return {};
+  }
+  //! Plan from the configured Problem's start.
+  const ResultType& plan() noexcept { return plan(start_); }
+
   //! Plan from `start` (no allocation). Valid after a successful configure().
   const ResultType& plan(const State& start) noexcept {
     if (time_) return time_->plan(start, goal_);
@@ -276,6 +254,7 @@ class RendezvousPlanner {
   SpacecraftParams craft_{};
   GoalRegion goal_{};
   RendezvousSettings settings_{};
+  State start_ = State::Zero();
   const char* invalid_ = "not configured";
   std::unique_ptr<PlannerT<MinTimeHeuristic, ElapsedTimeCost>> time_;
   std::unique_ptr<PlannerT<MinDistanceHeuristic, PathLengthCost>> dist_;

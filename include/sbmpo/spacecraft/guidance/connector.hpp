@@ -37,18 +37,12 @@
 #include "sbmpo/models/bang_bang.hpp"
 #include "sbmpo/spacecraft/attitude.hpp"
 #include "sbmpo/spacecraft/goal.hpp"
-#include "sbmpo/spacecraft/model.hpp"
+#include "sbmpo/spacecraft/dynamics/model.hpp"
 #include "sbmpo/spacecraft/params.hpp"
+#include "sbmpo/spacecraft/settings.hpp"
 #include "sbmpo/spacecraft/state.hpp"
 
 namespace sbmpo::spacecraft {
-
-//! What the planner minimises; chooses the heuristic, the cost and the connection profile.
-enum class Objective {
-  MinTime,      //!< elapsed time, s (MinTimeHeuristic)
-  MinDistance,  //!< path length, m (MinDistanceHeuristic)
-  MinFuel,      //!< delta-v, m/s (sum |u| dt / m)
-};
 
 struct ConnectorOptions {
   Objective objective = Objective::MinTime;

@@ -104,8 +104,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "sbmpo/spacecraft/imminent_collision.hpp"
-#include "sbmpo/spacecraft/mesh_io.hpp"
+#include "sbmpo/spacecraft/constraints/imminent_collision.hpp"
+#include "sbmpo/io/mesh_io.hpp"
+#include "sbmpo/spacecraft/problem.hpp"
 #include "sbmpo/spacecraft/state.hpp"
 
 namespace sbmpo::spacecraft {
@@ -844,5 +845,34 @@ class FclEnvironment {
   std::vector<Shape> shapes_;
   fcl::CollisionRequestd collision_request_{1, false};
 };
+
+//! Fill `env` with the obstacles of `problem` (the chaser's box, its clearance margin and the
+//! eq. (10) switch from its settings). Returns the offending obstacle's field on failure.
+inline ProblemError make_fcl_environment(const Problem& problem, FclEnvironment& env) {
+  FclEnvironmentOptions eo;
+  eo.spacecraft_size_m = problem.spacecraft.size_m;
+  eo.clearance_margin_m = problem.planner.clearance_m;
+  eo.imminent_collision_decel_mps2 =
+      problem.planner.imminent_collision
+          ? conservative_decel_mps2(problem.spacecraft.max_thrust_N, problem.spacecraft.mass_kg)
+          : 0.0;
+  std::string err = env.set_options(eo);
+  if (!err.empty()) return ProblemError{"planner", err};
+  env.clear();
+  const auto quat = [](const Eigen::Vector4d& q) { return Eigen::Quaterniond(q[0], q[1], q[2], q[3]); };
+  for (std::size_t i = 0; i < problem.obstacles.size(); ++i) {
+    const ObstacleShape& shape = problem.obstacles[i].shape;
+    if (const auto* o = std::get_if<obstacles::Sphere>(&shape)) err = env.add_sphere(o->center_m, o->radius_m);
+    else if (const auto* o = std::get_if<obstacles::Box>(&shape)) err = env.add_box(o->center_m, o->size_m, quat(o->attitude));
+    else if (const auto* o = std::get_if<obstacles::Cylinder>(&shape))
+      err = env.add_cylinder(o->center_m, o->radius_m, o->length_m, quat(o->attitude));
+    else if (const auto* o = std::get_if<obstacles::Mesh>(&shape))
+      err = o->triangles ? env.add_mesh(*o->triangles, o->position_m, quat(o->attitude), o->scale, o->file)
+                         : std::string("mesh has no triangles");
+    if (!err.empty())
+      return ProblemError{"obstacles[" + std::to_string(i) + "]." + problem.obstacles[i].kind_name(), err};
+  }
+  return {};
+}
 
 }  // namespace sbmpo::spacecraft
