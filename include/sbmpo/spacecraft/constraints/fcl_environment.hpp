@@ -862,13 +862,16 @@ inline ProblemError make_fcl_environment(const Problem& problem, FclEnvironment&
   const auto quat = [](const Eigen::Vector4d& q) { return Eigen::Quaterniond(q[0], q[1], q[2], q[3]); };
   for (std::size_t i = 0; i < problem.obstacles.size(); ++i) {
     const ObstacleShape& shape = problem.obstacles[i].shape;
-    if (const auto* o = std::get_if<obstacles::Sphere>(&shape)) err = env.add_sphere(o->center_m, o->radius_m);
-    else if (const auto* o = std::get_if<obstacles::Box>(&shape)) err = env.add_box(o->center_m, o->size_m, quat(o->attitude));
-    else if (const auto* o = std::get_if<obstacles::Cylinder>(&shape))
-      err = env.add_cylinder(o->center_m, o->radius_m, o->length_m, quat(o->attitude));
-    else if (const auto* o = std::get_if<obstacles::Mesh>(&shape))
-      err = o->triangles ? env.add_mesh(*o->triangles, o->position_m, quat(o->attitude), o->scale, o->file)
-                         : std::string("mesh has no triangles");
+    if (const auto* sp = std::get_if<obstacles::Sphere>(&shape)) {
+      err = env.add_sphere(sp->center_m, sp->radius_m);
+    } else if (const auto* bx = std::get_if<obstacles::Box>(&shape)) {
+      err = env.add_box(bx->center_m, bx->size_m, quat(bx->attitude));
+    } else if (const auto* cy = std::get_if<obstacles::Cylinder>(&shape)) {
+      err = env.add_cylinder(cy->center_m, cy->radius_m, cy->length_m, quat(cy->attitude));
+    } else if (const auto* me = std::get_if<obstacles::Mesh>(&shape)) {
+      err = me->triangles ? env.add_mesh(*me->triangles, me->position_m, quat(me->attitude), me->scale, me->file)
+                          : std::string("mesh has no triangles");
+    }
     if (!err.empty())
       return ProblemError{"obstacles[" + std::to_string(i) + "]." + problem.obstacles[i].kind_name(), err};
   }
