@@ -30,7 +30,8 @@ sbmpo::ImplicitGrid make_grid(std::size_t cells) {
     res[j] = 0.5;
   }
   sbmpo::ImplicitGrid g;
-  g.reserve(kDims, index, res, cells);
+  g.configure(kDims, index, res);
+  g.reserve(cells);
   return g;
 }
 
@@ -49,7 +50,7 @@ void BM_GridInsert(benchmark::State& state) {
     }
     const sbmpo::CellKey k = grid.key(xs[i]);
     const std::size_t slot = grid.probe(k, key_of);
-    benchmark::DoNotOptimize(grid.set(slot, k, static_cast<std::uint32_t>(i)));
+    benchmark::DoNotOptimize(grid.set(slot, k, static_cast<std::uint32_t>(i), key_of));
     ++i;
   }
   state.SetItemsProcessed(state.iterations());

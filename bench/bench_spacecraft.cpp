@@ -110,7 +110,8 @@ void BM_NodeGeneration(benchmark::State& state) {
   for (int j = 0; j < 3; ++j) res[j] = 2.0, res[3 + j] = 0.1, res[10 + j] = 0.035;
   for (int j = 6; j < 10; ++j) res[j] = 0.17;
   sbmpo::ImplicitGrid grid;
-  grid.reserve(13, index, res, kCap);
+  grid.configure(13, index, res);
+  grid.reserve(kCap);
   sbmpo::OpenList open;
   open.reserve(kCap);
   const auto parents = sample_states(4096, 3);
@@ -134,7 +135,7 @@ void BM_NodeGeneration(benchmark::State& state) {
     const std::size_t slot = grid.probe(key, key_of);
     if (grid.occupant(slot) != sbmpo::ImplicitGrid::kNone) ++dropped;
     pool[count] = next;
-    grid.set(slot, key, count);
+    grid.set(slot, key, count, key_of);
     const double hv = h(next);
     open.push({g + hv, hv, count});
     ++count;

@@ -12,7 +12,7 @@ static void run(Objective obj, const char* name, const GoalRegion::Tolerance& to
   RendezvousSettings s;
   s.objective = obj;
   RendezvousPlanner<> planner;
-  if (planner.configure(SpacecraftParams{}, goal, NoObstacles{}, s) != sbmpo::Status::Solved) {
+  if (planner.configure(SpacecraftParams{}, goal, NoObstacles{}, s) != sbmpo::Status::Ok) {
     std::printf("%s: invalid settings: %s\n", name, planner.invalid_parameter());
     return;
   }

@@ -112,7 +112,7 @@ PlanOutcome run_plan(const Scenario& s, const ProgressFn& progress) {
   }
   auto planner = std::make_unique<sc::RendezvousPlanner<sc::FclEnvironment>>();
   if (planner->configure(craft, to_goal(s), std::move(env), s.planner) !=
-      sbmpo::Status::Solved) {
+      sbmpo::Status::Ok) {
     const char* bad = planner->invalid_parameter();
     return invalid("planner", std::string("the planner rejects parameter '") + (bad ? bad : "?") + "'");
   }

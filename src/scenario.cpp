@@ -483,7 +483,7 @@ PlannerSettings read_planner(const Reader& rd, const Item& it) {
                      "seed", "grid", "max_iterations", "max_nodes", "time_budget_s",
                      "heuristic_weight", "imminent_collision", "clearance_m",
                      "goal_check_on_generation", "analytic_connection", "connect_every",
-                     "connect_patience"});
+                     "improve_iterations"});
   if (const Item c = rd.child(it, "objective"); Reader::present(c)) {
     const std::string s = rd.choice(c, {"min_time", "min_distance", "min_fuel"});
     p.objective = s == "min_time" ? Objective::MinTime
@@ -538,8 +538,8 @@ PlannerSettings read_planner(const Reader& rd, const Item& it) {
     p.analytic_connection = rd.boolean(c);
   if (const Item c = rd.child(it, "connect_every"); Reader::present(c))
     p.connect_every = static_cast<int>(rd.integer(c, 1, 2000000000));
-  if (const Item c = rd.child(it, "connect_patience"); Reader::present(c))
-    p.connect_patience = static_cast<int>(rd.integer(c, 0, 2000000000));
+  if (const Item c = rd.child(it, "improve_iterations"); Reader::present(c))
+    p.improve_iterations = static_cast<int>(rd.integer(c, 0, 2000000000));
   if (p.sampler == SamplerKind::CornersUniform && p.corner_samples > p.samples_per_expansion)
     rd.fail(child_path(it.path, "corner_samples"),
             "must not exceed samples_per_expansion (" + std::to_string(p.samples_per_expansion) +

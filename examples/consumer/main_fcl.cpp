@@ -13,7 +13,7 @@ int main() {
   start[kQuat] = 1.0;
   RendezvousPlanner<FclEnvironment> planner;
   if (planner.configure(SpacecraftParams{}, GoalRegion{}, env, RendezvousSettings{}) !=
-      sbmpo::Status::Solved)
+      sbmpo::Status::Ok)
     return 1;
   const auto& r = planner.plan(start);
   std::printf("sbmpo::fcl consumer: %s, %.1f s, %lld nodes\n", sbmpo::to_string(r.status), r.cost,

@@ -2,13 +2,15 @@
 //! @file concepts.hpp
 //! The extension points of the planner, documented in one place and checked at compile time.
 //!
-//! `sbmpo::Planner<State, Control, Model, Heuristic, Goal, Cost, Sampler>` is a template. Every
+//! `sbmpo::Planner<State, Control, Model, Heuristic, Goal, Cost, Sampler, Connector, GridPolicy>`
+//! (or `sbmpo::PlannerFor<Traits>`, with the types as members of one traits struct) is a
+//! template. Every
 //! user-supplied type is called directly (no virtual calls). Each requirement below is checked
 //! by a `static_assert` in `Planner` whose message names the requirement, e.g.
 //! "Model must provide: bool propagate(const State&, const Control&, double, State&) const".
 //!
 //! ### State and Control
-//! Any copyable, default-constructible type. The planner never does arithmetic on them. It reads
+//! Any copyable, default-constructible, trivially destructible type. The planner never does arithmetic on them. It reads
 //! the state dimensions chosen for the implicit grid through `state[i]` (any type convertible to
 //! `double`). `Eigen::Matrix<double, N, 1>` and `std::array<double, N>` both qualify.
 //!
@@ -33,6 +35,8 @@
 //!   // Estimate of the cost-to-go from `x` to the goal, in the units of the Cost. Must be >= 0.
 //!   // An admissible (never overestimating) heuristic keeps A* optimal over the sampled graph.
 //!   double operator()(const State& x) const;
+//!   // Optional: called by Planner::set_goal() with the goal every plan aims at.
+//!   void set_goal(const Goal& goal);
 //! };
 //! @endcode
 //!
@@ -58,6 +62,9 @@
 //!   void reset(std::uint64_t seed);
 //!   // Write the k-th of n controls (0 <= k < n) for expanding vertex `node_id` at state `from`.
 //!   void operator()(const State& from, std::uint32_t node_id, int k, int n, Control& out);
+//!   // Or, instead, also choose the edge's duration (s, > 0; the planner's step_s otherwise):
+//!   void operator()(const State& from, std::uint32_t node_id, int k, int n, Control& out,
+//!                   double& dt_s);
 //! };
 //! @endcode
 //!
@@ -71,10 +78,26 @@
 //!   // Write up to `capacity` (control, duration) pairs taking `from` to the goal; return how many
 //!   // were written, or 0 to decline (e.g. too far from the goal). Durations are in seconds, > 0.
 //!   int operator()(const State& from, Control* controls, double* durations_s, int capacity);
+//!   // Optional: called at the start of every plan (so a plan depends only on its inputs).
+//!   void reset(std::uint64_t seed);
+//!   // Optional: called by Planner::set_goal().
+//!   void set_goal(const Goal& goal);
+//! };
+//! @endcode
+//!
+//! ### GridPolicy (optional; default sbmpo::UniformGrid)
+//! Chooses the implicit grid's resolution per state: a state at level L is keyed on cells 2^L
+//! times the configured size (and cells of different levels never merge), e.g. coarse far from
+//! the goal and fine near it.
+//! @code
+//! struct MyGridPolicy {
+//!   int level(const State& x) const;  // 0 (finest) to 30
 //! };
 //! @endcode
 
 #include <cstdint>
+
+#include "sbmpo/config.hpp"
 #include <type_traits>
 #include <utility>
 
@@ -160,6 +183,28 @@ struct has_connect<Cn, S, C,
                                                        std::declval<double*>(), 0)),
                           int> {};
 
+template <class Sm, class S, class C, class = void>
+struct has_sample_duration : std::false_type {};
+template <class Sm, class S, class C>
+struct has_sample_duration<Sm, S, C,
+                           void_t<decltype(std::declval<Sm&>()(std::declval<const S&>(),
+                                                               std::uint32_t{0}, 0, 0,
+                                                               std::declval<C&>(),
+                                                               std::declval<double&>()))>>
+    : std::true_type {};
+
+template <class T, class G, class = void>
+struct has_set_goal : std::false_type {};
+template <class T, class G>
+struct has_set_goal<T, G, void_t<decltype(std::declval<T&>().set_goal(std::declval<const G&>()))>>
+    : std::true_type {};
+
+template <class Gp, class S, class = void>
+struct has_level : std::false_type {};
+template <class Gp, class S>
+struct has_level<Gp, S, void_t<decltype(static_cast<int>(std::declval<const Gp&>().level(std::declval<const S&>())))>>
+    : std::true_type {};
+
 template <class S, class = void>
 struct has_subscript : std::false_type {};
 template <class S>
@@ -168,7 +213,6 @@ struct has_subscript<S, void_t<decltype(static_cast<double>(std::declval<const S
 
 }  // namespace detail
 
-//! Compile-time check of every documented requirement; instantiated by Planner.
 //! The default Connector: never connects.
 struct NoConnector {
   template <class State, class Control>
@@ -177,8 +221,40 @@ struct NoConnector {
   }
 };
 
+//! The default GridPolicy: every state at level 0 (one resolution everywhere).
+struct UniformGrid {
+  template <class State>
+  int level(const State&) const noexcept {
+    return 0;
+  }
+};
+
+namespace detail {
+template <class T, class = void>
+struct connector_type {
+  using type = NoConnector;
+};
+template <class T>
+struct connector_type<T, void_t<typename T::Connector>> {
+  using type = typename T::Connector;
+};
+template <class T, class = void>
+struct grid_policy_type {
+  using type = UniformGrid;
+};
+template <class T>
+struct grid_policy_type<T, void_t<typename T::GridPolicy>> {
+  using type = typename T::GridPolicy;
+};
+template <class T>
+using connector_of_t = typename connector_type<T>::type;
+template <class T>
+using grid_policy_of_t = typename grid_policy_type<T>::type;
+}  // namespace detail
+
+//! Compile-time check of every documented requirement; instantiated by Planner.
 template <class State, class Control, class Model, class Heuristic, class Goal, class Cost,
-          class Sampler, class Connector = NoConnector>
+          class Sampler, class Connector = NoConnector, class GridPolicy = UniformGrid>
 struct check_interfaces {
   static_assert(std::is_copy_assignable<State>::value && std::is_default_constructible<State>::value,
                 "State must be default-constructible and copy-assignable");
@@ -199,14 +275,20 @@ struct check_interfaces {
   static_assert(detail::has_edge_cost<Cost, State, Control>::value,
                 "Cost must provide: double operator()(const State& from, const Control&, const "
                 "State& to, double dt_s) const");
+  static_assert(std::is_trivially_destructible<State>::value &&
+                    std::is_trivially_destructible<Control>::value,
+                "State and Control must be trivially destructible (fixed-size vectors are)");
   static_assert(detail::has_reset<Sampler>::value,
                 "Sampler must provide: void reset(std::uint64_t seed)");
-  static_assert(detail::has_sample<Sampler, State, Control>::value,
+  static_assert(detail::has_sample<Sampler, State, Control>::value ||
+                    detail::has_sample_duration<Sampler, State, Control>::value,
                 "Sampler must provide: void operator()(const State&, std::uint32_t node_id, int k, "
-                "int n, Control& out)");
+                "int n, Control& out) (or the same with a last argument double& dt_s)");
   static_assert(detail::has_connect<Connector, State, Control>::value,
                 "Connector must provide: int operator()(const State& from, Control* controls, "
                 "double* durations_s, int capacity)");
+  static_assert(detail::has_level<GridPolicy, State>::value,
+                "GridPolicy must provide: int level(const State&) const");
   static constexpr bool value = true;
 };
 

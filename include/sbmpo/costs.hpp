@@ -13,12 +13,4 @@ struct ElapsedTimeCost {
   }
 };
 
-//! Cost = number of edges (each step costs 1).
-struct StepCountCost {
-  template <class State, class Control>
-  double operator()(const State&, const Control&, const State&, double) const noexcept {
-    return 1.0;
-  }
-};
-
 }  // namespace sbmpo

@@ -1,16 +1,22 @@
 #pragma once
 //! @file params.hpp
-//! Planner parameters. Capacities are fixed here, before planning: the planner allocates all of
-//! its search memory from them once, in its constructor (or `reserve()`), and never in `plan()`.
+//! Planner parameters. Capacities are fixed here, before planning: `Planner::set_params()`
+//! reserves all of the search memory from them, and `plan()` never allocates. Reserved memory
+//! that a plan does not reach is never touched, so what a plan costs in resident memory grows
+//! with the nodes it stores, not with `max_nodes` (see `Planner::prefault()` for the opposite).
 
 #include <cstdint>
+
+#include "sbmpo/config.hpp"
 
 namespace sbmpo {
 
 //! Largest number of state dimensions the implicit grid can key on.
 inline constexpr int kMaxGridDims = 16;
-//! Largest number of segments an analytic connection (Connector) may return.
+//! Largest number of segments an analytic connection (Connector) or a warm start may hold.
 inline constexpr int kMaxConnectSegments = 512;
+//! Improvements of the incumbent recorded in Result::improvements (the first ones, then the last).
+inline constexpr int kMaxImprovements = 64;
 
 struct Params {
   double step_s = 1.0;              //!< planning step: each edge holds one control for step_s seconds
@@ -19,18 +25,35 @@ struct Params {
 
   int max_iterations = 100000;      //!< vertices expanded at most (stop: IterationLimit)
   int max_nodes = 1000000;          //!< vertices stored at most; also the memory capacity (stop: NodeLimit)
-  double time_budget_s = 0.0;       //!< wall-clock budget for plan(); <= 0 means none (stop: TimeLimit)
+  //! Wall-clock budget for plan(), s; <= 0 means none (stop: TimeLimit). Checked before every
+  //! expansion, so a plan overruns it by at most one expansion.
+  double time_budget_s = 0.0;
 
-  double heuristic_weight = 1.0;    //!< f = g + w h. w > 1 is weighted A*: faster, cost within w x optimum
-  bool goal_check_on_generation = false;  //!< also stop when a generated (not yet expanded) vertex is in the goal
+  //! f = g + w h for the first solution. w > 1 is weighted A*: faster, and the first solution
+  //! costs at most w times the optimum over the sampled graph (for an admissible heuristic).
+  double heuristic_weight = 1.0;
+  //! Anytime schedule (anytime repairing A*): after each improvement the weight moves halfway
+  //! to final_weight (w <- final + (w - final) / 2) and the open list is re-keyed. Values above
+  //! heuristic_weight are treated as heuristic_weight (no schedule).
+  double final_weight = 1.0;
+  //! Stop when a generated (not yet selected) vertex is in the goal. false: only a selected
+  //! vertex counts, as in A* and step 1 of the paper: with an admissible heuristic and w = 1 the
+  //! solution is then optimal over the sampled graph; generation-time checking finds it sooner
+  //! but may return a costlier one first.
+  bool goal_check_on_generation = false;
+
+  //! Anytime improvement after the first solution, in expansions: keep searching for cheaper
+  //! solutions for up to this many more expansions (0: return the first solution). The search
+  //! also stops early once no cheaper solution can remain (an exhausted open list, or w = 1 and
+  //! the best f reaching the incumbent's cost).
+  int improve_iterations = 0;
+  //! Keep improving until time_budget_s instead of for improve_iterations (the result then
+  //! depends on the machine's speed; the default, false, keeps plans a function of the seed).
+  bool improve_until_time_budget = false;
 
   //! Analytic expansion: try the Connector on every connect_every-th selected vertex
   //! (0 = never). Only used when the planner has a Connector other than NoConnector.
   int connect_every = 1;
-  //! After the first successful connection, keep expanding up to this many vertices for a
-  //! cheaper one (stopping early once the open list's best f reaches the connection's cost).
-  //! 0 = accept the first connection at once (Hybrid A* style).
-  int connect_patience = 0;
 
   //! The implicit grid: number of keyed state dimensions, their indices and their resolutions
   //! (cell size in the units of that state component).

@@ -12,21 +12,36 @@
 //!   5. repeat 2-4 for `samples_per_expansion` samples;
 //!   6. repeat 1-5 until the goal, max_iterations, max_nodes or the time budget.
 //!
+//! Beyond the paper, each optional and documented in params.hpp:
+//!   - anytime improvement (anytime repairing A*): after the first solution the search goes on
+//!     with a falling weight, pruning every vertex that cannot beat the incumbent, and records
+//!     each improvement in Result::improvements;
+//!   - a Connector (analytic expansion, as in Hybrid A*) that proposes a direct manoeuvre from
+//!     selected vertices; it is integrated through the model and kept only when valid;
+//!   - a warm start: a control sequence (e.g. the rest of the previous plan) integrated from the
+//!     start becomes the first incumbent when it is valid and ends in the goal;
+//!   - a Sampler may choose each edge's duration, and a grid policy may make cells coarser far
+//!     from the goal (concepts.hpp).
+//!
 //! Vertices keep their true continuous states, so replaying the returned controls through the
 //! model reproduces the returned states. A replaced occupant is marked superseded (its children,
 //! built from its own state, keep a consistent chain) and is skipped when popped.
 //!
-//! Memory: the constructor (or set_params) allocates the node pool, the heap, the grid and the
-//! result buffers from the capacity parameters. plan() allocates nothing and throws nothing.
+//! Memory: set_params() reserves the node pool, the heap, the grid and the result buffers from
+//! the capacity parameters (nothing is constructed or filled: a plan touches what it uses).
+//! plan() allocates nothing and throws nothing.
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <new>
 #include <type_traits>
 #include <vector>
 
 #include "sbmpo/concepts.hpp"
 #include "sbmpo/costs.hpp"
+#include "sbmpo/detail/buffer.hpp"
 #include "sbmpo/implicit_grid.hpp"
 #include "sbmpo/open_list.hpp"
 #include "sbmpo/params.hpp"
@@ -35,68 +50,115 @@
 
 namespace sbmpo {
 
-//! Passed to the optional progress callback about every `progress_interval` expansions.
+//! Passed to the optional progress callback about every `progress_interval` expansions and at
+//! every improvement of the incumbent.
 struct Progress {
   std::int64_t iterations;
   std::int64_t nodes;
-  double best_heuristic;
+  double best_heuristic;  //!< lowest h seen
   double elapsed_s;
+  double incumbent_cost;  //!< cost of the best solution so far; +inf before the first
 };
 using ProgressCallback = void (*)(const Progress&, void* user);
 
 template <class State, class Control, class Model, class Heuristic, class Goal,
           class Cost = ElapsedTimeCost, class Sampler = UniformBoxSampler<Control>,
-          class Connector = NoConnector>
+          class Connector = NoConnector, class GridPolicy = UniformGrid>
 class Planner {
-  static_assert(
-      check_interfaces<State, Control, Model, Heuristic, Goal, Cost, Sampler, Connector>::value,
-      "sbmpo interface check");
+  static_assert(check_interfaces<State, Control, Model, Heuristic, Goal, Cost, Sampler, Connector,
+                                 GridPolicy>::value,
+                "sbmpo interface check");
   static constexpr bool kHasConnector = !std::is_same<Connector, NoConnector>::value;
+  static constexpr bool kSamplerDurations = detail::has_sample_duration<Sampler, State, Control>::value;
+  static constexpr bool kGridLevels = !std::is_same<GridPolicy, UniformGrid>::value;
 
  public:
   using ResultType = Result<State, Control>;
+  using StateType = State;
+  using ControlType = Control;
+  using GoalType = Goal;
 
   explicit Planner(Model model = Model{}, Heuristic heuristic = Heuristic{}, Cost cost = Cost{},
                    Sampler sampler = Sampler{}, const Params& params = Params{},
-                   Connector connector = Connector{})
+                   Connector connector = Connector{}, GridPolicy grid_policy = GridPolicy{})
       : model_(std::move(model)),
         heuristic_(std::move(heuristic)),
         cost_(std::move(cost)),
         sampler_(std::move(sampler)),
-        connector_(std::move(connector)) {
+        connector_(std::move(connector)),
+        grid_policy_(std::move(grid_policy)) {
     set_params(params);
   }
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
 
-  //! Validate `p` and allocate the search memory it asks for. Returns InvalidParameters (and
-  //! keeps the planner unusable until a valid set is given) when a parameter is out of range;
-  //! `invalid_parameter()` names it. This is the only call that allocates.
-  Status set_params(const Params& p) {
+  //! Validate `p` and reserve the search memory it asks for. Returns Ok; InvalidParameters
+  //! (invalid_parameter() names the parameter) when a parameter is out of range; OutOfMemory when
+  //! the memory cannot be had. Until a later call returns Ok the planner refuses to plan. Memory
+  //! already reserved is kept and reused when the new capacities fit in it. The only call that
+  //! allocates.
+  Status set_params(const Params& p) noexcept {
+    invalid_ = "not configured";  // unusable until everything below succeeded
     params_ = p;
-    invalid_ = validate(p);
-    if (invalid_ != nullptr) return Status::InvalidParameters;
+    if (const char* bad = validate(p)) {
+      invalid_ = bad;
+      return Status::InvalidParameters;
+    }
+    if (!grid_.configure(p.grid_dims, p.grid_index, p.grid_resolution)) {
+      invalid_ = "grid_resolution";
+      return Status::InvalidParameters;
+    }
     const std::size_t n = static_cast<std::size_t>(p.max_nodes);
-    if (pool_.size() < n) pool_.resize(n);
-    open_.reserve(n);
-    batch_.resize(static_cast<std::size_t>(p.samples_per_expansion));
-    grid_.reserve(p.grid_dims, p.grid_index, p.grid_resolution, n);
     const std::size_t path_cap =
         std::min<std::size_t>(n, static_cast<std::size_t>(p.max_iterations) + 1) + 1 +
         static_cast<std::size_t>(kMaxConnectSegments);
-    result_.states.reserve(path_cap);
-    result_.controls.reserve(path_cap);
-    result_.times_s.reserve(path_cap);
-    return Status::Solved;
+    bool ok = pool_.reserve(n, false) && open_.reserve(n) && grid_.reserve(n);
+#if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
+    try {
+      reserve_vectors(path_cap, static_cast<std::size_t>(p.samples_per_expansion));
+    } catch (...) {
+      ok = false;
+    }
+#else
+    reserve_vectors(path_cap, static_cast<std::size_t>(p.samples_per_expansion));
+#endif
+    if (!ok) {
+      invalid_ = "memory";
+      return Status::OutOfMemory;
+    }
+    invalid_ = nullptr;
+    return Status::Ok;
   }
+
+  //! Write every page of the reserved search memory (and with `lock`, mlock it), so that the
+  //! first plan runs as fast as later ones. Returns false when locking was refused.
+  bool prefault(bool lock = false) noexcept {
+    bool ok = pool_.prefault(lock);
+    ok &= grid_.prefault(lock);
+    ok &= open_.prefault(lock);
+    return ok;
+  }
+
+  //! The goal every plan() aims at, kept here and only here; a heuristic and a connector with a
+  //! `set_goal(const Goal&)` member receive it too (to precompute from it).
+  void set_goal(const Goal& goal) noexcept {
+    goal_ = goal;
+    has_goal_ = true;
+    if constexpr (detail::has_set_goal<Heuristic, Goal>::value) heuristic_.set_goal(goal);
+    if constexpr (detail::has_set_goal<Connector, Goal>::value) connector_.set_goal(goal);
+  }
+  const Goal& goal() const noexcept { return goal_; }
 
   const Params& params() const noexcept { return params_; }
   const char* invalid_parameter() const noexcept { return invalid_; }
   Model& model() noexcept { return model_; }
   const Model& model() const noexcept { return model_; }
   Heuristic& heuristic() noexcept { return heuristic_; }
+  const Heuristic& heuristic() const noexcept { return heuristic_; }
   Cost& cost() noexcept { return cost_; }
   Sampler& sampler() noexcept { return sampler_; }
   Connector& connector() noexcept { return connector_; }
-  const ImplicitGrid& grid() const noexcept { return grid_; }
+  GridPolicy& grid_policy() noexcept { return grid_policy_; }
   const ResultType& result() const noexcept { return result_; }
 
   //! Optional progress hook, called about every `interval` expansions from inside plan().
@@ -105,26 +167,63 @@ class Planner {
     progress_user_ = user;
     progress_interval_ = interval > 0 ? interval : 4096;
   }
+  //! Optional cancel flag, read before every expansion: when it reads true, plan() stops with
+  //! Status::Cancelled (or Solved, with the incumbent, if there is one). nullptr: none.
+  void set_cancel_flag(const std::atomic<bool>* flag) noexcept { cancel_ = flag; }
 
-  //! Plan from `start` to `goal`. Never throws, never allocates; returns a reference to the
-  //! planner's own result, valid until the next call.
+  //! Plan from `start` to the goal given to set_goal(). Never throws, never allocates; returns
+  //! a reference to the planner's own result, valid until the next call.
+  const ResultType& plan(const State& start) noexcept { return run(start, nullptr, nullptr, 0); }
+
+  //! set_goal(goal), then plan(start).
   const ResultType& plan(const State& start, const Goal& goal) noexcept {
+    set_goal(goal);
+    return plan(start);
+  }
+
+  //! Plan with a warm start: the `n` (control, duration) pairs are integrated from `start`
+  //! through the model and, when every edge is valid and the end is in the goal, become the
+  //! first incumbent; the search then looks for cheaper solutions within the improvement budget
+  //! (Params::improve_iterations / improve_until_time_budget). Result::warm_started says
+  //! whether the warm start was usable. n is capped at kMaxConnectSegments.
+  const ResultType& plan_warm(const State& start, const Control* controls, const double* durations_s,
+                              int n) noexcept {
+    return run(start, controls, durations_s, n);
+  }
+
+ private:
+  struct Node {
+    State x;
+    Control u;      //!< control applied on the edge from the parent
+    double g;       //!< cost from the start
+    double h;       //!< heuristic
+    double t_s;     //!< time from the start
+    std::uint32_t parent;
+    std::uint32_t depth;
+    bool closed;
+    bool superseded;
+  };
+  //! One generated child between the two passes of an expansion.
+  struct Child {
+    State x{};
+    Control u{};
+    double g = 0.0;
+    double dt_s = 0.0;
+    CellKey key{};
+  };
+  static_assert(std::is_trivially_destructible<State>::value &&
+                    std::is_trivially_destructible<Control>::value,
+                "State and Control must be trivially destructible (fixed-size vectors are)");
+
+  //! The planning loop behind plan() and plan_warm().
+  const ResultType& run(const State& start, const Control* warm_u, const double* warm_dt,
+                        int warm_n) noexcept {
     const auto t0 = std::chrono::steady_clock::now();
     ResultType& r = result_;
-    r.states.clear();
-    r.controls.clear();
-    r.times_s.clear();
-    r.cost = 0.0;
-    r.final_heuristic = 0.0;
-    r.iterations = r.nodes = r.replacements = r.rejected = r.connect_attempts = 0;
-    r.connected_segments = 0;
-    best_count_ = 0;
-    best_node_ = ImplicitGrid::kNone;
-    best_total_ = 0.0;
-    r.invalid_parameter = invalid_;
-    r.planning_time_s = 0.0;
-    if (invalid_ != nullptr) {
+    reset_result();
+    if (invalid_ != nullptr || !has_goal_) {
       r.status = Status::InvalidParameters;
+      r.invalid_parameter = invalid_ != nullptr ? invalid_ : "goal";
       return r;
     }
     if (!start_is_finite(start) || !model_.is_valid(start)) {
@@ -134,62 +233,113 @@ class Planner {
     }
 
     const Params& p = params_;
-    const double w = p.heuristic_weight;
-    const double dt = p.step_s;
+    double w = p.heuristic_weight;
+    const double w_final = p.final_weight < w ? p.final_weight : w;
     const int n_samples = p.samples_per_expansion;
     const std::uint32_t max_nodes = static_cast<std::uint32_t>(p.max_nodes);
     const bool timed = p.time_budget_s > 0.0;
 
     sampler_.reset(p.seed);
+    if constexpr (detail::has_reset<Connector>::value) connector_.reset(p.seed);
     grid_.clear();
     open_.clear();
+    incumbent_ = Incumbent{};
 
-    std::uint32_t count = 0;
-    Node& root = pool_[count];
-    root.x = start;
-    root.g = 0.0;
-    root.h = heuristic_(start);
-    root.parent = ImplicitGrid::kNone;
-    root.depth = 0;
-    root.closed = false;
-    root.superseded = false;
-    const auto key_of = [this](std::uint32_t id) noexcept { return grid_.key(pool_[id].x); };
-    grid_.assign(grid_.key(start), count, key_of);
-    open_.push({w * root.h, root.h, count});
-    ++count;
+    count_ = 0;
+    Node& root = new_node(start, Control{}, 0.0, 0.0, ImplicitGrid::kNone, 0);
+    const auto key_of = [this](std::uint32_t id) noexcept { return key_for(pool_[id].x); };
+    grid_.assign(key_for(start), 0, key_of);
+    open_.push({w * root.h, root.h, 0});
 
     std::uint32_t best = 0;  // lowest h seen: the best partial path
-    std::uint32_t final_node = ImplicitGrid::kNone;
-    Status status = Status::OpenListExhausted;
+    Status stop = Status::OpenListExhausted;
+    bool proven = false;
+    std::int64_t improve_deadline = 0;  // iterations at which improvement stops
 
-    if (goal.contains(start)) {
-      final_node = 0;
-      status = Status::Solved;
+    const auto found = [&](std::uint32_t node, int segments, double total) noexcept {
+      if (incumbent_.node != ImplicitGrid::kNone && !(total < incumbent_.cost)) return false;
+      incumbent_.node = node;
+      incumbent_.cost = total;
+      incumbent_.segments = segments;
+      if (segments > 0) {
+        for (int i = 0; i < segments; ++i) {
+          inc_u_[i] = conn_u_[i];
+          inc_dt_[i] = conn_dt_[i];
+          inc_x_[i] = conn_x_[i];
+        }
+      }
+      const double now = seconds_since(t0);
+      if (r.first_solution_time_s < 0.0) {
+        r.first_solution_time_s = now;
+        r.first_solution_iterations = r.iterations;
+        improve_deadline = r.iterations + p.improve_iterations;
+      }
+      record_improvement(Improvement{now, total, r.iterations});
+      if (progress_ != nullptr)
+        progress_(Progress{r.iterations, static_cast<std::int64_t>(count_), pool_[best].h, now,
+                           total},
+                  progress_user_);
+      // Anytime schedule: lower the weight and re-key the open list.
+      if (w > w_final) {
+        w = w_final + 0.5 * (w - w_final);
+        if (w - w_final < 1e-3) w = w_final;
+        rekey(w);
+      }
+      return true;
+    };
+    const auto improving = [&]() noexcept {
+      return p.improve_until_time_budget || p.improve_iterations > 0;
+    };
+
+    if (goal_.contains(start)) {
+      found(0, 0, 0.0);
+      proven = true;  // nothing is cheaper than standing still at zero cost
+    } else if (warm_n > 0 && warm_u != nullptr && warm_dt != nullptr) {
+      const int n = warm_n < kMaxConnectSegments ? warm_n : kMaxConnectSegments;
+      double c = 0.0;
+      if (integrate_segments(start, warm_u, warm_dt, n, c) && goal_.contains(conn_x_[n - 1])) {
+        r.warm_started = true;
+        found(0, n, c);
+      }
     }
 
     Control u{};
-    std::int64_t connect_deadline = 0;  // with connect_patience: stop looking for better ones here
-    while (final_node == ImplicitGrid::kNone) {
-      if (best_node_ != ImplicitGrid::kNone &&
-          (open_.empty() || r.iterations >= connect_deadline || open_.top().f >= best_total_)) {
-        status = Status::Solved;  // the best connection found: nothing cheaper is left in reach
-        break;
+    while (!proven) {
+      const bool have = incumbent_.node != ImplicitGrid::kNone;
+      if (have) {
+        if (!improving()) {
+          stop = Status::Solved;
+          break;
+        }
+        if (!p.improve_until_time_budget && r.iterations >= improve_deadline) {
+          stop = Status::Solved;
+          break;
+        }
       }
       if (open_.empty()) {
-        status = Status::OpenListExhausted;
+        if (have) proven = true;
+        stop = Status::OpenListExhausted;
+        break;
+      }
+      if (have && w <= 1.0 && w == w_final && open_.top().f >= incumbent_.cost) {
+        proven = true;  // every open vertex costs at least the incumbent (admissible h)
         break;
       }
       if (r.iterations >= p.max_iterations) {
-        status = Status::IterationLimit;
+        stop = Status::IterationLimit;
         break;
       }
-      if (timed && (r.iterations & 63) == 0 && seconds_since(t0) > p.time_budget_s) {
-        status = Status::TimeLimit;
+      if (timed && seconds_since(t0) > p.time_budget_s) {
+        stop = Status::TimeLimit;
+        break;
+      }
+      if (cancel_ != nullptr && cancel_->load(std::memory_order_relaxed)) {
+        stop = Status::Cancelled;
         break;
       }
       if (progress_ != nullptr && r.iterations > 0 && (r.iterations % progress_interval_) == 0) {
-        progress_(Progress{r.iterations, static_cast<std::int64_t>(count), pool_[best].h,
-                           seconds_since(t0)},
+        progress_(Progress{r.iterations, static_cast<std::int64_t>(count_), pool_[best].h,
+                           seconds_since(t0), have ? incumbent_.cost : kInf},
                   progress_user_);
       }
 
@@ -197,24 +347,19 @@ class Planner {
       const OpenList::Entry top = open_.pop();
       Node& cur = pool_[top.node];
       if (cur.superseded || cur.closed) continue;
-      if (goal.contains(cur.x)) {
-        final_node = top.node;
-        status = Status::Solved;
-        break;
+      if (have && !(cur.g + cur.h < incumbent_.cost)) {  // cannot beat the incumbent
+        ++r.pruned;
+        continue;
+      }
+      if (goal_.contains(cur.x)) {
+        found(top.node, 0, cur.g);
+        cur.closed = true;
+        continue;
       }
       cur.closed = true;
       ++r.iterations;
       if constexpr (kHasConnector) {
-        if (p.connect_every > 0 && (r.iterations - 1) % p.connect_every == 0) {
-          const bool first = best_node_ == ImplicitGrid::kNone;
-          if (try_connect(top.node, goal) && first) {
-            if (p.connect_patience == 0) {
-              status = Status::Solved;
-              break;
-            }
-            connect_deadline = r.iterations + p.connect_patience;
-          }
-        }
+        if (p.connect_every > 0 && (r.iterations - 1) % p.connect_every == 0) try_connect(top.node, found);
       }
 
       bool full = false;
@@ -226,15 +371,25 @@ class Planner {
       {
         const Node& parent = pool_[top.node];
         for (int k = 0; k < n_samples; ++k) {
-          sampler_(parent.x, top.node, k, n_samples, u);
+          double dt = p.step_s;
+          if constexpr (kSamplerDurations) {
+            sampler_(parent.x, top.node, k, n_samples, u, dt);
+            if (!(dt > 0.0) || !std::isfinite(dt)) {
+              ++r.rejected;
+              continue;
+            }
+          } else {
+            sampler_(parent.x, top.node, k, n_samples, u);
+          }
           Child& c = batch_[static_cast<std::size_t>(m)];
           if (!model_.propagate(parent.x, u, dt, c.x)) {
             ++r.rejected;
             continue;
           }
           c.u = u;
+          c.dt_s = dt;
           c.g = parent.g + cost_(parent.x, u, c.x, dt);
-          c.key = grid_.key(c.x);
+          c.key = key_for(c.x);
           grid_.prefetch(c.key);
           ++m;
         }
@@ -250,7 +405,20 @@ class Planner {
         if (occupant != ImplicitGrid::kNone) {
           if (!(c.g < pool_[occupant].g)) continue;  // not cheaper: keep the occupant
         }
-        if (count >= max_nodes) {
+        const double h = heuristic_(c.x);
+        if (incumbent_.node != ImplicitGrid::kNone && !(c.g + h < incumbent_.cost)) {
+          ++r.pruned;  // cannot beat the incumbent: not stored
+          continue;
+        }
+        if (count_ >= max_nodes) {
+          full = true;
+          break;
+        }
+        const std::uint32_t parent_id = top.node;
+        const std::uint32_t id = count_;
+        Node& child = new_node(c.x, c.u, c.g, h, parent_id, pool_[parent_id].depth + 1);
+        child.t_s = pool_[parent_id].t_s + c.dt_s;
+        if (!grid_.set(slot, c.key, id, key_of)) {  // cannot happen: cells <= nodes
           full = true;
           break;
         }
@@ -258,102 +426,100 @@ class Planner {
           pool_[occupant].superseded = true;
           ++r.replacements;
         }
-        Node& child = pool_[count];
-        child.x = c.x;
-        child.u = c.u;
-        child.g = c.g;
-        child.h = heuristic_(c.x);
-        child.parent = top.node;
-        child.depth = pool_[top.node].depth + 1;
-        child.closed = false;
-        child.superseded = false;
-        grid_.set(slot, c.key, count);
-        open_.push({c.g + w * child.h, child.h, count});
-        if (child.h < pool_[best].h) best = count;
-        const std::uint32_t id = count++;
-        if (p.goal_check_on_generation && goal.contains(c.x)) {
-          final_node = id;
-          status = Status::Solved;
-          break;
+        open_.push({c.g + w * h, h, id});
+        if (h < pool_[best].h) best = id;
+        if (p.goal_check_on_generation && goal_.contains(c.x)) {
+          found(id, 0, c.g);
+          pool_[id].closed = true;  // a goal vertex is not expanded
+          if (!improving()) break;
         }
       }
       if (full) {
-        status = Status::NodeLimit;
+        stop = Status::NodeLimit;
         break;
       }
     }
 
-    // A connection found on the way wins over a sampled goal vertex only when cheaper; it also
-    // stands when a limit stopped the search that was looking for a better one.
-    if (best_node_ != ImplicitGrid::kNone &&
-        (final_node == ImplicitGrid::kNone || best_total_ < pool_[final_node].g)) {
-      final_node = best_node_;
-      status = Status::Solved;
+    r.nodes = count_;
+    r.optimality_proven = proven;
+    if (incumbent_.node != ImplicitGrid::kNone) {
+      r.status = Status::Solved;
+      extract_path(incumbent_.node, incumbent_.segments);
+      r.cost = incumbent_.cost;
     } else {
-      best_count_ = 0;
+      r.status = stop;
+      extract_path(best, 0);
     }
-    r.nodes = count;
-    r.status = status;
-    extract_path(final_node != ImplicitGrid::kNone ? final_node : best, dt);
     r.planning_time_s = seconds_since(t0);
     return r;
   }
 
- private:
-  struct Node {
-    State x{};
-    Control u{};  //!< control applied on the edge from the parent
-    double g = 0.0;
-    double h = 0.0;
-    std::uint32_t parent = ImplicitGrid::kNone;
-    std::uint32_t depth = 0;
-    bool closed = false;
-    bool superseded = false;
+  static constexpr double kInf = 1e300;
+
+  struct Incumbent {
+    std::uint32_t node = ImplicitGrid::kNone;
+    int segments = 0;  //!< trailing segments (connection or warm start) in inc_*
+    double cost = kInf;
   };
 
-  //! Analytic expansion from vertex `id`: integrate the connector's proposal through the model;
-  //! it counts only if every edge is valid and it ends in the goal, and it is kept (in best_*)
-  //! when it is cheaper than any connection found before.
-  bool try_connect(std::uint32_t id, const Goal& goal) noexcept {
-    ++result_.connect_attempts;
-    const int n = connector_(pool_[id].x, conn_u_, conn_dt_, kMaxConnectSegments);
-    if (n <= 0 || n > kMaxConnectSegments) return false;
-    State x = pool_[id].x;
-    double c = 0.0;
+  Node& new_node(const State& x, const Control& u, double g, double h, std::uint32_t parent,
+                 std::uint32_t depth) noexcept {
+    Node* n = ::new (static_cast<void*>(&pool_[count_])) Node{x, u, g, h, 0.0, parent, depth,
+                                                                 false, false};
+    if (parent == ImplicitGrid::kNone) n->h = heuristic_(x);
+    ++count_;
+    return *n;
+  }
+
+  CellKey key_for(const State& x) const noexcept {
+    if constexpr (kGridLevels) return grid_.key(x, grid_policy_.level(x));
+    return grid_.key(x, 0);
+  }
+
+  //! Integrate n (control, duration) pairs from x into conn_x_, accumulating the cost in c.
+  bool integrate_segments(const State& from, const Control* u, const double* dt, int n,
+                          double& c) noexcept {
+    State x = from;
+    c = 0.0;
     for (int i = 0; i < n; ++i) {
-      if (!(conn_dt_[i] > 0.0) || !std::isfinite(conn_dt_[i])) return false;
+      if (!(dt[i] > 0.0) || !std::isfinite(dt[i])) return false;
+      conn_u_[i] = u[i];
+      conn_dt_[i] = dt[i];
       bool ok;
       if constexpr (detail::has_propagate_connection<Model, State, Control>::value)
-        ok = model_.propagate_connection(x, conn_u_[i], conn_dt_[i], conn_x_[i]);
+        ok = model_.propagate_connection(x, u[i], dt[i], conn_x_[i]);
       else
-        ok = model_.propagate(x, conn_u_[i], conn_dt_[i], conn_x_[i]);
+        ok = model_.propagate(x, u[i], dt[i], conn_x_[i]);
       if (!ok) return false;
-      c += cost_(x, conn_u_[i], conn_x_[i], conn_dt_[i]);
+      c += cost_(x, u[i], conn_x_[i], dt[i]);
       x = conn_x_[i];
-    }
-    if (!goal.contains(x)) return false;
-    const double total = pool_[id].g + c;
-    if (best_node_ == ImplicitGrid::kNone || total < best_total_) {
-      for (int i = 0; i < n; ++i) {
-        best_u_[i] = conn_u_[i];
-        best_dt_[i] = conn_dt_[i];
-        best_x_[i] = conn_x_[i];
-      }
-      best_count_ = n;
-      best_cost_ = c;
-      best_total_ = total;
-      best_node_ = id;
     }
     return true;
   }
 
-  //! One generated child between the two passes of an expansion.
-  struct Child {
-    State x{};
-    Control u{};
-    double g = 0.0;
-    CellKey key{};
-  };
+  //! Analytic expansion from vertex `id`: integrate the connector's proposal through the model;
+  //! it counts only if every edge is valid and it ends in the goal.
+  template <class Found>
+  void try_connect(std::uint32_t id, const Found& found) noexcept {
+    ++result_.connect_attempts;
+    const int n = connector_(pool_[id].x, prop_u_, prop_dt_, kMaxConnectSegments);
+    if (n <= 0 || n > kMaxConnectSegments) return;
+    double c = 0.0;
+    if (!integrate_segments(pool_[id].x, prop_u_, prop_dt_, n, c)) return;
+    if (!goal_.contains(conn_x_[n - 1])) return;
+    found(id, n, pool_[id].g + c);
+  }
+
+  //! Re-key every open entry for weight w and restore the heap order (no allocation).
+  void rekey(double w) noexcept {
+    open_.rekey([this, w](std::uint32_t id) noexcept { return pool_[id].g + w * pool_[id].h; });
+  }
+
+  void record_improvement(const Improvement& imp) noexcept {
+    auto& v = result_.improvements;
+    if (v.size() < v.capacity()) v.push_back(imp);  // within the reserved capacity
+    else if (!v.empty()) v.back() = imp;
+  }
 
   void prefetch_node(std::uint32_t id) const noexcept {
 #if defined(__GNUC__) || defined(__clang__)
@@ -375,14 +541,15 @@ class Planner {
 
   static const char* validate(const Params& p) noexcept {
     if (!(p.step_s > 0.0) || !std::isfinite(p.step_s)) return "step_s";
-    if (p.samples_per_expansion < 1) return "samples_per_expansion";
+    if (p.samples_per_expansion < 1 || p.samples_per_expansion > 65536) return "samples_per_expansion";
     if (p.max_iterations < 1) return "max_iterations";
     if (p.max_nodes < 1 || p.max_nodes >= 0x7FFFFFFF) return "max_nodes";
     if (!std::isfinite(p.time_budget_s) || p.time_budget_s < 0.0) return "time_budget_s";
     if (!(p.heuristic_weight >= 0.0) || !std::isfinite(p.heuristic_weight))
       return "heuristic_weight";
+    if (!(p.final_weight >= 0.0) || !std::isfinite(p.final_weight)) return "final_weight";
+    if (p.improve_iterations < 0) return "improve_iterations";
     if (p.connect_every < 0) return "connect_every";
-    if (p.connect_patience < 0) return "connect_patience";
     if (p.grid_dims < 1 || p.grid_dims > kMaxGridDims) return "grid_dims";
     constexpr int state_dim = state_dim_or_zero();
     for (int j = 0; j < p.grid_dims; ++j) {
@@ -399,11 +566,37 @@ class Planner {
     return 0;
   }
 
-  void extract_path(std::uint32_t last, double dt) noexcept {
+  void reserve_vectors(std::size_t path_cap, std::size_t samples) {
+    batch_.resize(samples);
+    result_.states.reserve(path_cap);
+    result_.controls.reserve(path_cap);
+    result_.times_s.reserve(path_cap);
+    result_.improvements.reserve(static_cast<std::size_t>(kMaxImprovements));
+  }
+
+  void reset_result() noexcept {
+    ResultType& r = result_;
+    r.states.clear();
+    r.controls.clear();
+    r.times_s.clear();
+    r.improvements.clear();
+    r.cost = 0.0;
+    r.final_heuristic = 0.0;
+    r.iterations = r.nodes = r.replacements = r.rejected = r.pruned = r.connect_attempts = 0;
+    r.connected_segments = 0;
+    r.invalid_parameter = invalid_;
+    r.planning_time_s = 0.0;
+    r.first_solution_time_s = -1.0;
+    r.first_solution_iterations = -1;
+    r.optimality_proven = false;
+    r.warm_started = false;
+  }
+
+  void extract_path(std::uint32_t last, int segments) noexcept {
     ResultType& r = result_;
     const Node& end = pool_[last];
     const std::size_t len = static_cast<std::size_t>(end.depth) + 1;
-    const std::size_t extra = last == best_node_ ? static_cast<std::size_t>(best_count_) : 0u;
+    const std::size_t extra = static_cast<std::size_t>(segments);
     r.states.resize(len + extra);  // within the capacity reserved by set_params: no allocation
     r.times_s.resize(len + extra);
     r.controls.resize(len + extra - 1);
@@ -411,23 +604,22 @@ class Planner {
     for (std::size_t k = len; k-- > 0;) {
       const Node& nd = pool_[i];
       r.states[k] = nd.x;
-      r.times_s[k] = static_cast<double>(k) * dt;
+      r.times_s[k] = nd.t_s;
       if (k > 0) r.controls[k - 1] = nd.u;
       i = nd.parent;
     }
     r.cost = end.g;
     r.final_heuristic = end.h;
-    double t = static_cast<double>(len - 1) * dt;
+    double t = end.t_s;
     for (std::size_t k = 0; k < extra; ++k) {
-      r.controls[len - 1 + k] = best_u_[k];
-      t += best_dt_[k];
-      r.states[len + k] = best_x_[k];
+      r.controls[len - 1 + k] = inc_u_[k];
+      t += inc_dt_[k];
+      r.states[len + k] = inc_x_[k];
       r.times_s[len + k] = t;
     }
     if (extra > 0) {
-      r.cost += best_cost_;
-      r.final_heuristic = heuristic_(best_x_[extra - 1]);
-      r.connected_segments = best_count_;
+      r.final_heuristic = heuristic_(inc_x_[extra - 1]);
+      r.connected_segments = segments;
     }
   }
 
@@ -436,18 +628,23 @@ class Planner {
   Cost cost_;
   Sampler sampler_;
   Connector connector_;
+  GridPolicy grid_policy_;
+  Goal goal_{};
+  bool has_goal_ = false;
+  // The connector's proposal, its integration, and the incumbent's trailing segments.
+  Control prop_u_[kMaxConnectSegments]{};
+  double prop_dt_[kMaxConnectSegments]{};
   Control conn_u_[kMaxConnectSegments]{};
   double conn_dt_[kMaxConnectSegments]{};
   State conn_x_[kMaxConnectSegments]{};
-  Control best_u_[kMaxConnectSegments]{};  // the cheapest accepted connection so far
-  double best_dt_[kMaxConnectSegments]{};
-  State best_x_[kMaxConnectSegments]{};
-  int best_count_ = 0;
-  double best_cost_ = 0.0, best_total_ = 0.0;
-  std::uint32_t best_node_ = ImplicitGrid::kNone;
+  Control inc_u_[kMaxConnectSegments]{};
+  double inc_dt_[kMaxConnectSegments]{};
+  State inc_x_[kMaxConnectSegments]{};
+  Incumbent incumbent_{};
   Params params_{};
   const char* invalid_ = "not configured";
-  std::vector<Node> pool_;
+  detail::Buffer<Node> pool_;
+  std::uint32_t count_ = 0;
   std::vector<Child> batch_;  //!< the children of one expansion (samples_per_expansion)
   OpenList open_;
   ImplicitGrid grid_;
@@ -455,6 +652,15 @@ class Planner {
   ProgressCallback progress_ = nullptr;
   void* progress_user_ = nullptr;
   int progress_interval_ = 4096;
+  const std::atomic<bool>* cancel_ = nullptr;
 };
+
+//! The planner for a traits bundle: `Traits` names the types (State, Control, Model, Heuristic,
+//! Goal, Cost, Sampler and, optionally, Connector and GridPolicy) as member typedefs.
+template <class Traits>
+using PlannerFor =
+    Planner<typename Traits::State, typename Traits::Control, typename Traits::Model,
+            typename Traits::Heuristic, typename Traits::Goal, typename Traits::Cost,
+            typename Traits::Sampler, detail::connector_of_t<Traits>, detail::grid_policy_of_t<Traits>>;
 
 }  // namespace sbmpo

@@ -15,7 +15,8 @@ TEST(ImplicitGrid, MatchesLinearScan) {
   const int idx[D] = {0, 2, 3, 5, 6};
   const double res[D] = {0.5, 1.0, 0.1, 2.0, 0.3};
   sbmpo::ImplicitGrid g;
-  ASSERT_TRUE(g.reserve(D, idx, res, 5000));
+  ASSERT_TRUE(g.configure(D, idx, res));
+  ASSERT_TRUE(g.reserve(5000));
   sbmpo::Rng rng(5);
   struct Entry {
     std::array<long, D> cell;
@@ -63,10 +64,11 @@ TEST(ImplicitGrid, RejectsBadConfigurationAndRespectsCapacity) {
   sbmpo::ImplicitGrid g;
   const int idx[2] = {0, 1};
   const double bad[2] = {1.0, 0.0};
-  EXPECT_FALSE(g.reserve(2, idx, bad, 10));
-  EXPECT_FALSE(g.reserve(0, idx, bad, 10));
+  EXPECT_FALSE(g.configure(2, idx, bad));
+  EXPECT_FALSE(g.configure(0, idx, bad));
   const double res[2] = {1.0, 1.0};
-  ASSERT_TRUE(g.reserve(2, idx, res, 3));
+  ASSERT_TRUE(g.configure(2, idx, res));
+  ASSERT_TRUE(g.reserve(3));
   std::array<std::array<double, 2>, 10> st{};
   const auto key_of = [&](std::uint32_t node) { return g.key(st[node]); };
   for (int i = 0; i < 3; ++i) {
@@ -103,4 +105,83 @@ TEST(OpenList, PopsInSortedOrder) {
     ASSERT_EQ(p.node, e.node);
   }
   EXPECT_TRUE(h.empty());
+}
+
+// The table starts small and doubles as cells fill (rehashing into its second array); every
+// cell stays findable across the growth, after clear() the small table is used again, and the
+// same grid reserved again for fewer cells keeps its memory.
+TEST(ImplicitGrid, GrowsAndKeepsEveryCell) {
+  sbmpo::ImplicitGrid g;
+  const int idx[2] = {0, 1};
+  const double res[2] = {1.0, 1.0};
+  ASSERT_TRUE(g.configure(2, idx, res));
+  ASSERT_TRUE(g.reserve(100000));
+  EXPECT_EQ(g.slot_count(), sbmpo::ImplicitGrid::kInitialSlots);
+  std::vector<std::array<double, 2>> st;
+  const auto key_of = [&](std::uint32_t node) { return g.key(st[node]); };
+  for (int round = 0; round < 2; ++round) {
+    st.clear();
+    g.clear();
+    for (std::uint32_t i = 0; i < 50000; ++i) {
+      st.push_back({double(i % 300), double(i / 300)});
+      ASSERT_TRUE(g.assign(g.key(st.back()), i, key_of));
+    }
+    EXPECT_EQ(g.size(), 50000u);
+    EXPECT_GE(g.slot_count(), 2u * 50000u);
+    EXPECT_LE(g.slot_count(), g.max_slot_count());
+    for (std::uint32_t i = 0; i < 50000; ++i) ASSERT_EQ(g.find(g.key(st[i]), key_of), i);
+    EXPECT_EQ(g.find(g.key(std::array<double, 2>{-5.0, -5.0}), key_of), sbmpo::ImplicitGrid::kNone);
+  }
+  g.clear();
+  EXPECT_EQ(g.slot_count(), sbmpo::ImplicitGrid::kInitialSlots);
+  ASSERT_TRUE(g.reserve(10));  // a smaller reservation reuses the memory it has
+  EXPECT_EQ(g.max_slot_count(), sbmpo::ImplicitGrid::kInitialSlots);
+  st.assign(11, {0.0, 0.0});
+  for (std::uint32_t i = 0; i < 10; ++i) {
+    st[i] = {double(i), 0.0};
+    ASSERT_TRUE(g.assign(g.key(st[i]), i, key_of));
+  }
+  st[10] = {10.0, 0.0};
+  EXPECT_FALSE(g.assign(g.key(st[10]), 10, key_of)) << "the new capacity holds";
+}
+
+// Cells of different levels never merge, and a level-L cell is 2^L base cells wide.
+TEST(ImplicitGrid, LevelsAreCoarserAndSeparate) {
+  sbmpo::ImplicitGrid g;
+  const int idx[1] = {0};
+  const double res[1] = {0.5};
+  ASSERT_TRUE(g.configure(1, idx, res));
+  ASSERT_TRUE(g.reserve(16));
+  const std::array<double, 1> x{3.2};
+  EXPECT_EQ(g.key(x, 0).c[0], 6);
+  EXPECT_EQ(g.key(x, 2).c[0], 1);  // cell of 2 m
+  std::vector<std::array<double, 1>> st{x, x};
+  std::vector<int> lv{0, 2};
+  const auto key_of = [&](std::uint32_t node) { return g.key(st[node], lv[node]); };
+  ASSERT_TRUE(g.assign(g.key(x, 0), 0, key_of));
+  EXPECT_EQ(g.find(g.key(x, 2), key_of), sbmpo::ImplicitGrid::kNone);
+  ASSERT_TRUE(g.assign(g.key(x, 2), 1, key_of));
+  EXPECT_EQ(g.find(g.key(x, 0), key_of), 0u);
+  EXPECT_EQ(g.find(g.key(std::array<double, 1>{3.9}, 2), key_of), 1u);
+}
+
+// Re-keying the heap (the anytime schedule) restores the order for the new priorities.
+TEST(OpenList, RekeyRestoresOrder) {
+  sbmpo::OpenList h;
+  ASSERT_TRUE(h.reserve(2000));
+  sbmpo::Rng rng(3);
+  std::vector<double> g(2000), hv(2000);
+  for (std::uint32_t i = 0; i < 2000; ++i) {
+    g[i] = rng.uniform01() * 100;
+    hv[i] = rng.uniform01() * 100;
+    ASSERT_TRUE(h.push({g[i] + 3.0 * hv[i], hv[i], i}));
+  }
+  h.rekey([&](std::uint32_t id) { return g[id] + 1.0 * hv[id]; });
+  double last = -1;
+  while (!h.empty()) {
+    const auto e = h.pop();
+    ASSERT_DOUBLE_EQ(e.f, g[e.node] + hv[e.node]);
+    ASSERT_GE(e.f, last);
+    last = e.f;
+  }
 }

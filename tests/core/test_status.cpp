@@ -60,7 +60,7 @@ TEST(Status, SetParamsRecoversFromInvalid) {
   bad.step_s = -1;
   Planner3<> planner(DI3{}, di3_heuristic(), {}, di3_sampler(), bad);
   EXPECT_EQ(planner.plan(di3_start(), di3_goal()).status, sbmpo::Status::InvalidParameters);
-  EXPECT_EQ(planner.set_params(di3_params()), sbmpo::Status::Solved);
+  EXPECT_EQ(planner.set_params(di3_params()), sbmpo::Status::Ok);
   EXPECT_EQ(planner.plan(di3_start(), di3_goal()).status, sbmpo::Status::Solved);
 }
 

@@ -42,7 +42,7 @@ Checked plan_and_check(const std::vector<sc::SphereObstacle>& spheres, const sc:
   st.objective = objective;
   st.time_budget_s = 20.0;
   sc::RendezvousPlanner<sc::FclEnvironment> planner;
-  EXPECT_EQ(planner.configure(sc::SpacecraftParams{}, goal, env, st), sbmpo::Status::Solved);
+  EXPECT_EQ(planner.configure(sc::SpacecraftParams{}, goal, env, st), sbmpo::Status::Ok);
   const auto& r = planner.plan(sc::paper_start_state());
   Checked out;
   out.solved = r.solved();

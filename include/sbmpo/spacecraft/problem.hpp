@@ -191,7 +191,9 @@ inline ProblemError Problem::validate() const {
   if (!(s.grid_angular_velocity_radps >= 1e-9) || !std::isfinite(s.grid_angular_velocity_radps))
     return bad("planner.grid.angular_velocity_deg_s", "must be >= 6e-8 deg/s");
   if (s.connect_every < 0) return bad("planner.connect_every", "must be >= 0");
-  if (s.connect_patience < 0) return bad("planner.connect_patience", "must be >= 0");
+  if (s.improve_iterations < 0) return bad("planner.improve_iterations", "must be >= 0");
+  if (!(s.final_weight >= 0.0) || !std::isfinite(s.final_weight) || s.final_weight > 1e3)
+    return bad("planner.final_weight", "must be in [0, 1000]");
   if (!(s.clearance_m >= 0.0) || !std::isfinite(s.clearance_m))
     return bad("planner.clearance_m", "must be >= 0 m");
   if (s.model.substeps < 1 || s.model.substeps > 4096)

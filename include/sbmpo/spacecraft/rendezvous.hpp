@@ -162,7 +162,9 @@ class RendezvousPlanner {
     p.heuristic_weight = s.heuristic_weight;
     p.goal_check_on_generation = s.goal_check_on_generation;
     p.connect_every = s.analytic_connection ? s.connect_every : 0;
-    p.connect_patience = s.connect_patience;
+    p.final_weight = s.final_weight;
+    p.improve_iterations = s.improve_iterations;
+    p.improve_until_time_budget = s.improve_until_time_budget;
     for (int i = 0; i < 3; ++i) {
       p.grid(i, kPos + i, s.grid_position_m);
       p.grid(3 + i, kVel + i, s.grid_velocity_mps);
@@ -186,7 +188,7 @@ class RendezvousPlanner {
     time_.reset();
     dist_.reset();
     fuel_.reset();
-    Status st = Status::Solved;
+    Status st = Status::Ok;
     switch (s.objective) {
       case Objective::MinTime:
         time_ = std::make_unique<PlannerT<MinTimeHeuristic, ElapsedTimeCost>>(
@@ -214,7 +216,7 @@ class RendezvousPlanner {
   //! (allocates). Returns the offending field, named as the YAML names it.
   ProblemError configure(const Problem& problem, Checker checker) {
     if (ProblemError e = problem.validate()) return e;
-    if (configure(problem.spacecraft, problem.goal, std::move(checker), problem.planner) != Status::Solved)
+    if (configure(problem.spacecraft, problem.goal, std::move(checker), problem.planner) != Status::Ok)
       return ProblemError{std::string("planner.") + (invalid_ ? invalid_ : "?"), "is not usable"};
     start_ = problem.start;
     return {};

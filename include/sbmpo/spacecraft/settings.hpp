@@ -39,16 +39,24 @@ struct RendezvousSettings {
   double grid_angular_velocity_radps = 0.05;  //!< of omega, rad/s
   int max_iterations = 200000;
   int max_nodes = 300000;
-  double time_budget_s = 0.0;        //!< wall clock; 0 = none
-  double heuristic_weight = 1.0;     //!< f = g + w h (w > 1: weighted A*, documented as such)
+  //! Wall clock for the whole plan, s (0 = none). The default keeps every plan bounded.
+  double time_budget_s = 10.0;
+  double heuristic_weight = 1.0;     //!< f = g + w h for the first solution (w > 1: weighted A*)
+  double final_weight = 1.0;         //!< anytime: the weight falls toward this after each improvement
+  //! Anytime: expansions spent improving after the first solution (0: return the first).
+  int improve_iterations = 0;
+  //! Anytime: improve until time_budget_s instead (results then depend on the machine's speed).
+  bool improve_until_time_budget = false;
   //! Heuristic acceleration bounds of the body aligned with the target frame (tighter, but only
   //! near-optimistic when the body rotates; see MinTimeOptions / MinDistanceOptions).
   bool heuristic_assume_aligned = false;
   bool synchronize_axes = true;      //!< min-time connection: straight, time-synchronised axes
-  bool goal_check_on_generation = true;
+  //! Also accept a generated, not yet selected, vertex in the goal. false (A*): only selected
+  //! vertices end the search, which keeps the solution optimal over the sampled graph for an
+  //! admissible heuristic and w = 1; true finds one sooner, possibly costlier.
+  bool goal_check_on_generation = false;
   bool analytic_connection = true;   //!< try RendezvousConnector on selected vertices
   int connect_every = 1;             //!< ... on every N-th expansion
-  int connect_patience = 0;          //!< expansions spent looking for a cheaper connection
   double connect_max_distance_m = std::numeric_limits<double>::infinity();
   double cruise_speed_mps = 0.0;     //!< straight-line connections: cruise cap (0 = none)
   ModelOptions model{};              //!< RK4 sub-steps and guards

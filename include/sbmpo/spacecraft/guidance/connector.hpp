@@ -35,6 +35,7 @@
 #include <Eigen/LU>
 
 #include "sbmpo/models/bang_bang.hpp"
+#include "sbmpo/params.hpp"
 #include "sbmpo/spacecraft/attitude.hpp"
 #include "sbmpo/spacecraft/goal.hpp"
 #include "sbmpo/spacecraft/dynamics/model.hpp"
@@ -84,6 +85,10 @@ class RendezvousConnector {
   const ConnectorOptions& options() const noexcept { return opt_; }
   ConnectorOptions& options() noexcept { return opt_; }
 
+  //! Called by the planner at the start of every plan: the profile alternation restarts, so a
+  //! plan depends only on its inputs and seed, not on the plans before it.
+  void reset(std::uint64_t /*seed*/) noexcept { attempt_ = 0; }
+
   //! Connector interface. Returns the number of segments written, 0 to decline.
   int operator()(const State& from, Control* u, double* dt, int capacity) noexcept {
     if (!goal_.angular_velocity_radps.isZero(0.0)) return 0;  // only goals with zero body rate
@@ -105,12 +110,19 @@ class RendezvousConnector {
 
  private:
   // ---- helpers --------------------------------------------------------------------------------
+  //! Pieces of at most segment_s for a phase of T seconds, or -1 when T is not finite or needs
+  //! more pieces than the planner accepts (the float-to-int conversion stays in range).
+  int pieces_for(double T) const noexcept {
+    const double n = std::ceil(T / opt_.segment_s - 1e-9);
+    if (!(n <= static_cast<double>(kMaxConnectSegments))) return -1;
+    return n < 1.0 ? 1 : static_cast<int>(n);
+  }
   //! Append (u, T) split into pieces of at most segment_s, integrating each through the model.
   bool emit(const Control& c, double T) noexcept {
     if (!(T > 0.0)) return true;
     if (!std::isfinite(T)) return false;
-    const int pieces = std::max(1, static_cast<int>(std::ceil(T / opt_.segment_s - 1e-9)));
-    if (n_ + pieces > cap_) return false;
+    const int pieces = pieces_for(T);
+    if (pieces < 0 || n_ + pieces > cap_) return false;
     const double h = T / pieces;
     for (int i = 0; i < pieces; ++i) {
       out_u_[n_] = c;
@@ -223,7 +235,8 @@ class RendezvousConnector {
       const double alpha = box_scale(J_ * e, taumax_);  // |J e alpha| within the torque box
       if (!(alpha > 0.0) || !std::isfinite(alpha)) return false;
       double T = wn / alpha;
-      const int pieces = std::max(1, static_cast<int>(std::ceil(T / opt_.segment_s - 1e-9)));
+      const int pieces = pieces_for(T);
+      if (pieces < 0) return false;
       const double h = T / pieces;
       for (int i = 0; i < pieces; ++i) {
         const Eigen::Vector3d tau = torque_for(-alpha * e);
@@ -258,7 +271,8 @@ class RendezvousConnector {
     const double alpha = box_scale(J_ * e, taumax_);
     if (!(alpha > 0.0) || !std::isfinite(alpha)) return false;
     const double half = std::sqrt(theta / alpha);
-    const int pieces = std::max(1, static_cast<int>(std::ceil(half / opt_.segment_s - 1e-9)));
+    const int pieces = pieces_for(half);
+    if (pieces < 0) return false;
     const double h = half / pieces;
     for (int sign : {1, -1}) {
       for (int i = 0; i < pieces; ++i) {
