@@ -100,7 +100,7 @@ void BM_NodeGeneration(benchmark::State& state) {
   const std::size_t kCap = static_cast<std::size_t>(state.range(0));
   const sc::SpacecraftParams craft;
   const sc::SpacecraftModel<> model(craft);
-  sc::RendezvousSampler sampler(craft, sc::SamplerKind::CornersUniform, 8);
+  sc::RendezvousSampler sampler(craft, sc::SamplerOptions{});
   sampler.reset(1);
   const sc::MinTimeHeuristic h(craft, sc::GoalRegion{});
   const sbmpo::ElapsedTimeCost cost;
@@ -128,7 +128,8 @@ void BM_NodeGeneration(benchmark::State& state) {
       count = 0;
     }
     const sc::State& x = parents[count & 4095u];
-    sampler(x, count, static_cast<int>(count % 24), 24, u);
+    double dt = 4.0;
+    sampler(x, count, static_cast<int>(count % 24), 24, u, dt);
     if (!model.propagate(x, u, 4.0, next)) continue;
     const double g = cost(x, u, next, 4.0);
     const sbmpo::CellKey key = grid.key(next);

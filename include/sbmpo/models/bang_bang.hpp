@@ -9,6 +9,7 @@
 //! with the switching curve x - xf = -v|v| / (2a).
 
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 
 namespace sbmpo {

@@ -35,6 +35,21 @@ struct GoalRegion {
     double angular_velocity_radps = 0.01;
   } tolerance;
 
+  //! nullptr when the goal is usable, else the first bad field: a finite state with a unit
+  //! attitude quaternion (1e-9) and finite, positive tolerances.
+  const char* validate() const noexcept {
+    if (!position_m.allFinite()) return "goal.position_m";
+    if (!velocity_mps.allFinite()) return "goal.velocity_mps";
+    if (!attitude.allFinite() || std::fabs(attitude.norm() - 1.0) > 1e-9) return "goal.attitude";
+    if (!angular_velocity_radps.allFinite()) return "goal.angular_velocity_radps";
+    const auto ok = [](double t) noexcept { return t > 0.0 && std::isfinite(t); };
+    if (!ok(tolerance.position_m)) return "goal.tolerance.position_m";
+    if (!ok(tolerance.velocity_mps)) return "goal.tolerance.velocity_mps";
+    if (!ok(tolerance.attitude_rad)) return "goal.tolerance.attitude_rad";
+    if (!ok(tolerance.angular_velocity_radps)) return "goal.tolerance.angular_velocity_radps";
+    return nullptr;
+  }
+
   //! The goal as a 13-state (layout of state.hpp).
   State state() const noexcept {
     State s;

@@ -1,12 +1,14 @@
 #pragma once
 //! @file rendezvous.hpp
-//! A ready-made rendezvous planner: the spacecraft model, the objective's heuristic and cost, a
-//! run-time choice of sampler, the implicit grid over all 13 state components and the analytic
-//! connection, behind one settings struct. Flight code that wants everything fixed at compile
-//! time can instantiate sbmpo::Planner with the same pieces directly; this is what the CLI, the
-//! benchmarks and the examples use.
+//! The ready-made rendezvous planner: the spacecraft model, the objective's heuristic and cost,
+//! the sampler and step schedule, the implicit grid over all 13 state components (coarser far
+//! from the goal if asked), the analytic connection and the anytime schedule, behind one
+//! settings struct (settings.hpp). Flight code that wants everything fixed at compile time can
+//! instantiate sbmpo::Planner with the same pieces directly (`RendezvousPlanner::PlannerT`);
+//! this is what the CLI, the benchmarks and the examples use.
 //!
-//! Memory: configure() allocates (the planner's node pool, heap and grid); plan() does not.
+//! Memory: configure() allocates (the planner's node pool, heap and grid, once; a later
+//! configure() with capacities that fit reuses them); plan() does not.
 
 #include <cmath>
 #include <limits>
@@ -15,11 +17,13 @@
 #include "sbmpo/planner.hpp"
 #include "sbmpo/samplers.hpp"
 #include "sbmpo/spacecraft/attitude.hpp"
+#include "sbmpo/spacecraft/dynamics/model.hpp"
+#include "sbmpo/spacecraft/goal.hpp"
 #include "sbmpo/spacecraft/guidance/connector.hpp"
 #include "sbmpo/spacecraft/guidance/costs.hpp"
-#include "sbmpo/spacecraft/goal.hpp"
 #include "sbmpo/spacecraft/guidance/heuristics.hpp"
-#include "sbmpo/spacecraft/dynamics/model.hpp"
+#include "sbmpo/spacecraft/guidance/samplers.hpp"
+#include "sbmpo/spacecraft/metrics.hpp"
 #include "sbmpo/spacecraft/params.hpp"
 #include "sbmpo/spacecraft/problem.hpp"
 #include "sbmpo/spacecraft/scenarios.hpp"
@@ -27,72 +31,6 @@
 #include "sbmpo/spacecraft/state.hpp"
 
 namespace sbmpo::spacecraft {
-
-//! The sampler behind SamplerKind, switched at run time without virtual calls.
-class RendezvousSampler {
- public:
-  RendezvousSampler() : RendezvousSampler(SpacecraftParams{}, SamplerKind::Uniform, 0) {}
-  RendezvousSampler(const SpacecraftParams& p, SamplerKind kind, int corners)
-      : kind_(kind),
-        uniform_(lower(p), upper(p)),
-        halton_(lower(p), upper(p)),
-        corners_(make_corners(p)),
-        n_corners_(corners) {}
-  void reset(std::uint64_t seed) noexcept {
-    uniform_.reset(seed);
-    halton_.reset(seed);
-  }
-  void operator()(const State& x, std::uint32_t node, int k, int n, Control& out) noexcept {
-    switch (kind_) {
-      case SamplerKind::Uniform: uniform_(x, node, k, n, out); return;
-      case SamplerKind::Halton: halton_(x, node, k, n, out); return;
-      case SamplerKind::CornersUniform:
-        if (k < n_corners_ && !corners_.empty()) {
-          // walk the corner set from a per-vertex offset so every corner gets used
-          const std::size_t i = (static_cast<std::size_t>(node) * 7u + static_cast<std::size_t>(k)) % corners_.size();
-          out = corners_[i];
-        } else {
-          uniform_(x, node, k, n, out);
-        }
-        return;
-    }
-  }
-
- private:
-  static Control lower(const SpacecraftParams& p) {
-    Control c;
-    c << -p.max_thrust_N, -p.max_torque_Nm;
-    return c;
-  }
-  static Control upper(const SpacecraftParams& p) {
-    Control c;
-    c << p.max_thrust_N, p.max_torque_Nm;
-    return c;
-  }
-  //! Thrust corners (8) and zero thrust, each with zero torque; plus the 6 single-axis torques.
-  static std::vector<Control> make_corners(const SpacecraftParams& p) {
-    std::vector<Control> out;
-    const Eigen::Vector3d u = p.max_thrust_N, t = p.max_torque_Nm;
-    for (int m = 0; m < 8; ++m) {
-      Control c = Control::Zero();
-      for (int i = 0; i < 3; ++i) c[kThrust + i] = ((m >> i) & 1) ? u[i] : -u[i];
-      out.push_back(c);
-    }
-    for (int i = 0; i < 3; ++i)
-      for (double s : {1.0, -1.0}) {
-        Control c = Control::Zero();
-        c[kTorque + i] = s * t[i];
-        out.push_back(c);
-      }
-    out.push_back(Control::Zero());
-    return out;
-  }
-  SamplerKind kind_;
-  UniformBoxSampler<Control> uniform_;
-  HaltonSampler<Control> halton_;
-  std::vector<Control> corners_;
-  int n_corners_;
-};
 
 //! Delta-v lower bound (m/s) for the fuel objective: the velocity change still needed,
 //! |v_goal - v|. Admissible for DeltaVCost with either norm (|R u|₂ = |u|₂ <= |u|₁).
@@ -108,72 +46,67 @@ class MinFuelHeuristic {
   Eigen::Vector3d goal_v_ = Eigen::Vector3d::Zero();
 };
 
-//! Figures of merit of a trajectory (any objective).
-struct TrajectoryMetrics {
-  double path_length_m = 0.0;  //!< sum of chord lengths between consecutive states
-  double duration_s = 0.0;
-  double delta_v_mps = 0.0;    //!< sum |u|₂ dt / m (L2 norm of body thrust)
-  GoalErrors final_errors{};
+//! Grid policy: cells double in size each time the distance to the goal doubles beyond
+//! `base_m` (level floor(log2(d / base_m)), at most `max_level`); base_m <= 0: uniform.
+struct GoalDistanceLevels {
+  Eigen::Vector3d goal_m = Eigen::Vector3d::Zero();
+  double base_m = 0.0;
+  int max_level = 6;
+  int level(const State& x) const noexcept {
+    if (!(base_m > 0.0)) return 0;
+    const double d = (x.segment<3>(kPos) - goal_m).norm();
+    int l = 0;
+    for (double r = 2.0 * base_m; d >= r && l < max_level; r *= 2.0) ++l;
+    return l;
+  }
 };
 
-template <class State_, class Control_>
-TrajectoryMetrics measure(const Result<State_, Control_>& r, const SpacecraftParams& p,
-                          const GoalRegion& goal) {
-  TrajectoryMetrics m;
-  for (std::size_t i = 0; i + 1 < r.states.size(); ++i) {
-    m.path_length_m += (r.states[i + 1].template segment<3>(kPos) - r.states[i].template segment<3>(kPos)).norm();
-    const double dt = r.times_s[i + 1] - r.times_s[i];
-    m.delta_v_mps += r.controls[i].template segment<3>(kThrust).norm() * dt / p.mass_kg;
-  }
-  if (!r.times_s.empty()) m.duration_s = r.times_s.back();
-  if (!r.states.empty()) m.final_errors = goal.errors(r.states.back());
-  return m;
-}
-
-//! The facade. `Checker` is the environment (NoObstacles, FclEnvironment, ...).
-template <class Checker = NoObstacles>
+//! The facade. `Checker` is the environment (NoObstacles, FclEnvironment, ...); `Dynamics` the
+//! relative-motion policy (dynamics/).
+template <class Checker = NoObstacles, class Dynamics = FreeSpace>
 class RendezvousPlanner {
  public:
-  using Model = SpacecraftModel<Checker>;
+  using Model = SpacecraftModel<Checker, Dynamics>;
   using ResultType = Result<State, Control>;
   template <class H, class C>
-  using PlannerT = Planner<State, Control, Model, H, GoalRegion, C, RendezvousSampler, RendezvousConnector>;
+  using PlannerT = Planner<State, Control, Model, H, GoalRegion, C, RendezvousSampler,
+                           RendezvousConnector, GoalDistanceLevels>;
 
-  //! Build the planner for `settings` (allocates). Returns InvalidParameters when the settings
-  //! or the spacecraft are unusable; invalid_parameter() names the field then.
+  //! Build the planner for `settings` (allocates, or reuses what an earlier configure()
+  //! reserved). Returns InvalidParameters when the settings, the goal or the spacecraft are
+  //! unusable (invalid_parameter() names the field then), OutOfMemory when the capacities
+  //! cannot be reserved.
   Status configure(const SpacecraftParams& craft, const GoalRegion& goal, Checker checker,
-                   const RendezvousSettings& s) {
+                   const RendezvousSettings& s, const Dynamics& dynamics = Dynamics{}) {
     craft_ = craft;
     goal_ = goal;
     settings_ = s;
+    active_ = Active::None;
     invalid_ = craft.validate();
+    if (invalid_ == nullptr) invalid_ = goal.validate();
+    if (invalid_ == nullptr) invalid_ = dynamics.validate();
+    if (invalid_ == nullptr && s.corner_samples < 0) invalid_ = "corner_samples";
+    if (invalid_ == nullptr && s.guided_samples < 0) invalid_ = "guided_samples";
+    if (invalid_ == nullptr && !(s.min_step_s > 0.0 && s.min_step_s <= s.step_s))
+      invalid_ = "min_step_s";
+    if (invalid_ == nullptr && !(s.step_fraction >= 0.0 && std::isfinite(s.step_fraction)))
+      invalid_ = "step_fraction";
+    if (invalid_ == nullptr && !(s.grid_coarsening_m >= 0.0 && std::isfinite(s.grid_coarsening_m)))
+      invalid_ = "grid_coarsening_m";
     if (invalid_ != nullptr) return Status::InvalidParameters;
-    if (s.corner_samples < 0) {
-      invalid_ = "corner_samples";
-      return Status::InvalidParameters;
-    }
-    Params p;
-    p.step_s = s.step_s;
-    p.samples_per_expansion = s.samples_per_expansion;
-    p.seed = s.seed;
-    p.max_iterations = s.max_iterations;
-    p.max_nodes = s.max_nodes;
-    p.time_budget_s = s.time_budget_s;
-    p.heuristic_weight = s.heuristic_weight;
-    p.goal_check_on_generation = s.goal_check_on_generation;
-    p.connect_every = s.analytic_connection ? s.connect_every : 0;
-    p.final_weight = s.final_weight;
-    p.improve_iterations = s.improve_iterations;
-    p.improve_until_time_budget = s.improve_until_time_budget;
-    for (int i = 0; i < 3; ++i) {
-      p.grid(i, kPos + i, s.grid_position_m);
-      p.grid(3 + i, kVel + i, s.grid_velocity_mps);
-      p.grid(10 + i, kOmega + i, s.grid_angular_velocity_radps);
-    }
-    for (int i = 0; i < 4; ++i) p.grid(6 + i, kQuat + i, s.grid_quaternion);
 
-    Model model(craft, std::move(checker), s.model);
-    RendezvousSampler sampler(craft, s.sampler, s.corner_samples);
+    const Params p = params_for(s);
+    Model model(craft, std::move(checker), s.model, dynamics);
+    SamplerOptions so;
+    so.kind = s.sampler;
+    so.corners = s.corner_samples;
+    so.guided = s.guided_samples;
+    so.law = s.objective == Objective::MinTime ? GuidanceLaw::PerAxisBangBang
+                                               : GuidanceLaw::StraightLine;
+    so.max_step_s = s.step_s;
+    so.min_step_s = s.min_step_s;
+    so.step_fraction = s.step_fraction;
+    RendezvousSampler sampler(craft, so);
     ConnectorOptions co;
     co.objective = s.objective;
     co.segment_s = s.step_s;
@@ -181,34 +114,31 @@ class RendezvousPlanner {
     co.cruise_speed_mps = s.cruise_speed_mps;
     co.synchronize_axes = s.synchronize_axes;
     RendezvousConnector conn(craft, goal, co, s.model);
+    GoalDistanceLevels levels{goal.position_m, s.grid_coarsening_m, s.max_grid_level};
     MinTimeOptions mt;
     mt.assume_aligned = s.heuristic_assume_aligned;
     MinDistanceOptions md;
     md.assume_aligned = s.heuristic_assume_aligned;
-    time_.reset();
-    dist_.reset();
-    fuel_.reset();
     Status st = Status::Ok;
     switch (s.objective) {
       case Objective::MinTime:
-        time_ = std::make_unique<PlannerT<MinTimeHeuristic, ElapsedTimeCost>>(
-            model, MinTimeHeuristic(craft, goal, mt), ElapsedTimeCost{}, sampler, p, conn);
-        st = time_->set_params(p);
-        invalid_ = time_->invalid_parameter();
+        st = setup(time_, std::move(model), MinTimeHeuristic(craft, goal, mt), ElapsedTimeCost{},
+                   std::move(sampler), p, std::move(conn), levels);
+        active_ = Active::Time;
         break;
       case Objective::MinDistance:
-        dist_ = std::make_unique<PlannerT<MinDistanceHeuristic, PathLengthCost>>(
-            model, MinDistanceHeuristic(craft, goal, md), PathLengthCost{}, sampler, p, conn);
-        st = dist_->set_params(p);
-        invalid_ = dist_->invalid_parameter();
+        st = setup(dist_, std::move(model), MinDistanceHeuristic(craft, goal, md), PathLengthCost{},
+                   std::move(sampler), p, std::move(conn), levels);
+        active_ = Active::Distance;
         break;
       case Objective::MinFuel:
-        fuel_ = std::make_unique<PlannerT<MinFuelHeuristic, DeltaVCost>>(
-            model, MinFuelHeuristic(goal), DeltaVCost(craft.mass_kg, DeltaVCost::Norm::L2), sampler, p, conn);
-        st = fuel_->set_params(p);
-        invalid_ = fuel_->invalid_parameter();
+        st = setup(fuel_, std::move(model), MinFuelHeuristic(goal),
+                   DeltaVCost(craft.mass_kg, DeltaVCost::Norm::L2), std::move(sampler), p,
+                   std::move(conn), levels);
+        active_ = Active::Fuel;
         break;
     }
+    if (st != Status::Ok) active_ = Active::None;
     return st;
   }
 
@@ -216,7 +146,10 @@ class RendezvousPlanner {
   //! (allocates). Returns the offending field, named as the YAML names it.
   ProblemError configure(const Problem& problem, Checker checker) {
     if (ProblemError e = problem.validate()) return e;
-    if (configure(problem.spacecraft, problem.goal, std::move(checker), problem.planner) != Status::Ok)
+    const Status st = configure(problem.spacecraft, problem.goal, std::move(checker), problem.planner);
+    if (st == Status::OutOfMemory)
+      return ProblemError{"planner.max_nodes", "cannot reserve the search memory for this many nodes"};
+    if (st != Status::Ok)
       return ProblemError{std::string("planner.") + (invalid_ ? invalid_ : "?"), "is not usable"};
     start_ = problem.start;
     return {};
@@ -226,24 +159,52 @@ class RendezvousPlanner {
 
   //! Plan from `start` (no allocation). Valid after a successful configure().
   const ResultType& plan(const State& start) noexcept {
-    if (time_) return time_->plan(start, goal_);
-    if (dist_) return dist_->plan(start, goal_);
-    if (fuel_) return fuel_->plan(start, goal_);
-    empty_.status = Status::InvalidParameters;
-    empty_.invalid_parameter = invalid_ ? invalid_ : "not configured";
-    return empty_;
+    return visit([&](auto& pl) -> const ResultType& { return pl.plan(start); });
+  }
+  //! Plan with a warm start (Planner::plan_warm): `n` (control, duration) pairs from `start`.
+  const ResultType& plan_warm(const State& start, const Control* u, const double* dt, int n) noexcept {
+    return visit([&](auto& pl) -> const ResultType& { return pl.plan_warm(start, u, dt, n); });
+  }
+  //! A new goal for the next plans (no allocation): a moving port, say.
+  void set_goal(const GoalRegion& goal) noexcept {
+    goal_ = goal;
+    MinTimeOptions mt;
+    mt.assume_aligned = settings_.heuristic_assume_aligned;
+    MinDistanceOptions md;
+    md.assume_aligned = settings_.heuristic_assume_aligned;
+    switch (active_) {  // the heuristics precompute from the goal: build them again (no allocation)
+      case Active::Time: time_->heuristic() = MinTimeHeuristic(craft_, goal, mt); break;
+      case Active::Distance: dist_->heuristic() = MinDistanceHeuristic(craft_, goal, md); break;
+      case Active::Fuel: fuel_->heuristic() = MinFuelHeuristic(goal); break;
+      case Active::None: break;
+    }
+    visit_void([&](auto& pl) {
+      pl.set_goal(goal);
+      pl.sampler().set_goal(goal);
+      pl.grid_policy().goal_m = goal.position_m;
+    });
   }
 
   void set_progress_callback(ProgressCallback cb, void* user, int interval = 4096) noexcept {
-    if (time_) time_->set_progress_callback(cb, user, interval);
-    if (dist_) dist_->set_progress_callback(cb, user, interval);
-    if (fuel_) fuel_->set_progress_callback(cb, user, interval);
+    visit_void([&](auto& pl) { pl.set_progress_callback(cb, user, interval); });
+  }
+  void set_cancel_flag(const std::atomic<bool>* flag) noexcept {
+    visit_void([&](auto& pl) { pl.set_cancel_flag(flag); });
+  }
+  //! Touch (and optionally lock) the reserved search memory: see Planner::prefault().
+  bool prefault(bool lock = false) noexcept {
+    bool ok = true;
+    visit_void([&](auto& pl) { ok = pl.prefault(lock); });
+    return ok;
   }
 
   const Model* model() const noexcept {
-    if (time_) return &time_->model();
-    if (dist_) return &dist_->model();
-    if (fuel_) return &fuel_->model();
+    switch (active_) {
+      case Active::Time: return &time_->model();
+      case Active::Distance: return &dist_->model();
+      case Active::Fuel: return &fuel_->model();
+      case Active::None: break;
+    }
     return nullptr;
   }
   const char* invalid_parameter() const noexcept { return invalid_; }
@@ -252,12 +213,84 @@ class RendezvousPlanner {
   const RendezvousSettings& settings() const noexcept { return settings_; }
   TrajectoryMetrics metrics(const ResultType& r) const { return measure(r, craft_, goal_); }
 
+  //! The core Params the settings give (the planner's own view of them).
+  static Params params_for(const RendezvousSettings& s) noexcept {
+    Params p;
+    p.step_s = s.step_s;
+    p.samples_per_expansion = s.samples_per_expansion;
+    p.seed = s.seed;
+    p.max_iterations = s.max_iterations;
+    p.max_nodes = s.max_nodes;
+    p.time_budget_s = s.time_budget_s;
+    p.heuristic_weight = s.heuristic_weight;
+    p.final_weight = s.final_weight;
+    p.improve_iterations = s.improve_iterations;
+    p.improve_until_time_budget = s.improve_until_time_budget;
+    p.goal_check_on_generation = s.goal_check_on_generation;
+    p.connect_every = s.analytic_connection ? s.connect_every : 0;
+    for (int i = 0; i < 3; ++i) {
+      p.grid(i, kPos + i, s.grid_position_m);
+      p.grid(3 + i, kVel + i, s.grid_velocity_mps);
+      p.grid(10 + i, kOmega + i, s.grid_angular_velocity_radps);
+    }
+    for (int i = 0; i < 4; ++i) p.grid(6 + i, kQuat + i, s.grid_quaternion);
+    return p;
+  }
+
  private:
+  enum class Active { None, Time, Distance, Fuel };
+
+  //! Create the planner of this objective once; later, hand it the new parts and parameters so
+  //! that the memory it reserved is reused.
+  template <class P, class M, class H, class C, class S, class Cn>
+  Status setup(std::unique_ptr<P>& pl, M&& model, H&& h, C&& c, S&& sampler, const Params& p,
+               Cn&& conn, const GoalDistanceLevels& levels) {
+    if (!pl) {
+      pl = std::make_unique<P>(std::forward<M>(model), std::forward<H>(h), std::forward<C>(c),
+                               std::forward<S>(sampler), p, std::forward<Cn>(conn), levels);
+    } else {
+      pl->model() = std::forward<M>(model);
+      pl->heuristic() = std::forward<H>(h);
+      pl->cost() = std::forward<C>(c);
+      pl->sampler() = std::forward<S>(sampler);
+      pl->connector() = std::forward<Cn>(conn);
+      pl->grid_policy() = levels;
+    }
+    const Status st = pl->set_params(p);
+    invalid_ = pl->invalid_parameter();
+    pl->set_goal(goal_);
+    pl->sampler().set_goal(goal_);
+    return st;
+  }
+
+  template <class F>
+  const ResultType& visit(F&& f) noexcept {
+    switch (active_) {
+      case Active::Time: return f(*time_);
+      case Active::Distance: return f(*dist_);
+      case Active::Fuel: return f(*fuel_);
+      case Active::None: break;
+    }
+    empty_.status = Status::InvalidParameters;
+    empty_.invalid_parameter = invalid_ ? invalid_ : "not configured";
+    return empty_;
+  }
+  template <class F>
+  void visit_void(F&& f) noexcept {
+    switch (active_) {
+      case Active::Time: f(*time_); break;
+      case Active::Distance: f(*dist_); break;
+      case Active::Fuel: f(*fuel_); break;
+      case Active::None: break;
+    }
+  }
+
   SpacecraftParams craft_{};
   GoalRegion goal_{};
   RendezvousSettings settings_{};
   State start_ = State::Zero();
   const char* invalid_ = "not configured";
+  Active active_ = Active::None;
   std::unique_ptr<PlannerT<MinTimeHeuristic, ElapsedTimeCost>> time_;
   std::unique_ptr<PlannerT<MinDistanceHeuristic, PathLengthCost>> dist_;
   std::unique_ptr<PlannerT<MinFuelHeuristic, DeltaVCost>> fuel_;

@@ -32,6 +32,18 @@ struct RendezvousSettings {
   int samples_per_expansion = 24;    //!< controls sampled per expanded vertex
   SamplerKind sampler = SamplerKind::CornersUniform;
   int corner_samples = 8;            //!< CornersUniform: how many of the samples are corners
+  //! Goal-directed samples per expansion: the heuristic's own optimal control (guidance/
+  //! samplers.hpp). 0 samples as the paper does.
+  int guided_samples = 0;
+  //! Step schedule: each edge lasts clamp(step_fraction × time to go, min_step_s, step_s);
+  //! step_fraction = 0 gives every edge step_s (the paper's fixed step).
+  double min_step_s = 5.0;
+  double step_fraction = 0.0;
+  //! Implicit grid coarsening with distance: a state d metres from the goal is keyed on cells
+  //! 2^L times the sizes below, L = floor(log2(d / grid_coarsening_m)) (clamped to
+  //! [0, max_grid_level]). 0: one resolution everywhere.
+  double grid_coarsening_m = 0.0;
+  int max_grid_level = 6;
   std::uint64_t seed = 1;
   double grid_position_m = 2.0;      //!< implicit-grid cell size of r (each axis), m
   double grid_velocity_mps = 0.05;   //!< of v, m/s (about a_max x step: one step moves one cell)

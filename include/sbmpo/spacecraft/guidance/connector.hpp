@@ -88,6 +88,8 @@ class RendezvousConnector {
   //! Called by the planner at the start of every plan: the profile alternation restarts, so a
   //! plan depends only on its inputs and seed, not on the plans before it.
   void reset(std::uint64_t /*seed*/) noexcept { attempt_ = 0; }
+  //! Called by the planner's set_goal(): the goal every proposal must end in.
+  void set_goal(const GoalRegion& goal) noexcept { goal_ = goal; }
 
   //! Connector interface. Returns the number of segments written, 0 to decline.
   int operator()(const State& from, Control* u, double* dt, int capacity) noexcept {

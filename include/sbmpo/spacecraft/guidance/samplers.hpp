@@ -1,0 +1,283 @@
+#pragma once
+//! @file samplers.hpp
+//! The rendezvous planner's control sampler (step 2 of SBMPO, "sample input space"), and the
+//! step schedule: which controls each expansion tries and how long each edge holds them.
+//!
+//! The n samples of one expansion are, in order:
+//!   1. `guided` goal-directed controls (none in the paper; 0 turns them off): the control of the
+//!      heuristic's own optimal manoeuvre from this vertex, averaged over the edge:
+//!        - translation: the per-axis time-optimal bang-bang of eq. (6) toward the goal state
+//!          (minimum time), or, for the path-length and fuel objectives, the straight line to
+//!          the goal (accelerate toward it, brake on the stopping curve v = sqrt(2 a d), cancel
+//!          the velocity across the line); the target-frame acceleration is rotated into the
+//!          body frame and scaled into the thrust box, so it is feasible at any attitude;
+//!        - attitude: a per-body-axis bang-bang on the rotation vector to the goal attitude and
+//!          the rate to the goal rate, with the gyroscopic torque ω × Jω fed forward, scaled
+//!          into the torque box.
+//!      The second guided sample uses the other translation law, the third and later ones the
+//!      objective's law with the torque halved, then zeroed;
+//!   2. `corners` bang-bang corners of the thrust box (zero torque), and single-axis torques,
+//!      walked from a per-vertex offset so every corner is used;
+//!   3. the rest uniform in the thrust and torque boxes (seeded; or Halton).
+//!
+//! Step schedule (all samples of one expansion share it; a function of the vertex's state, so
+//! plans stay deterministic): dt = clamp(step_fraction × T, min_step_s, max_step_s), where T is
+//! the per-axis bang-bang time to go of the translation and the attitude. Far from the goal the
+//! search takes long steps (few vertices per metre); near it, short ones, fine enough to meet
+//! the goal tolerances. step_fraction = 0 gives fixed steps of max_step_s (the paper's).
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+#include "sbmpo/models/bang_bang.hpp"
+#include "sbmpo/samplers.hpp"
+#include "sbmpo/spacecraft/attitude.hpp"
+#include "sbmpo/spacecraft/goal.hpp"
+#include "sbmpo/spacecraft/params.hpp"
+#include "sbmpo/spacecraft/settings.hpp"
+#include "sbmpo/spacecraft/state.hpp"
+
+namespace sbmpo::spacecraft {
+
+//! Translation law of a goal-directed sample.
+enum class GuidanceLaw {
+  PerAxisBangBang,  //!< eq. (6) per target axis: the minimum-time law
+  StraightLine,     //!< along the line to the goal, braking on the stopping curve
+};
+
+//! The control of the goal-directed laws (file comment) at state x for an edge of dt seconds.
+//! `torque_scale` in [0, 1] scales the attitude command. Allocation-free; the result lies in
+//! the thrust and torque boxes of `p`.
+class GuidanceLaws {
+ public:
+  GuidanceLaws() : GuidanceLaws(SpacecraftParams{}) {}
+  explicit GuidanceLaws(const SpacecraftParams& p) noexcept
+      : umax_(p.max_thrust_N), taumax_(p.max_torque_Nm), J_(p.inertia_kgm2), mass_(p.mass_kg) {
+    Jinv_ = J_.inverse();
+    // Per-axis angular acceleration a body axis can always have: tau_i / J_ii (diagonal part).
+    for (int i = 0; i < 3; ++i) alpha_[i] = taumax_[i] / J_(i, i);
+    accel_ = umax_.minCoeff() / mass_;  // per target axis, m/s^2 (feasible when aligned)
+  }
+
+  void set_goal(const GoalRegion& g) noexcept { goal_ = g; }
+  const GoalRegion& goal() const noexcept { return goal_; }
+
+  //! Time-to-go estimate used by the step schedule, s: the larger of the per-axis translation
+  //! bang-bang time and the per-axis attitude bang-bang time.
+  double time_to_go_s(const State& x) const noexcept {
+    double t = 0.0;
+    for (int i = 0; i < 3; ++i)
+      t = std::fmax(t, bang_bang_min_time(x[kPos + i], x[kVel + i], goal_.position_m[i],
+                                          goal_.velocity_mps[i], accel_, accel_));
+    const Eigen::Vector3d phi = attitude_error_body(x);
+    for (int i = 0; i < 3; ++i)
+      t = std::fmax(t, bang_bang_min_time(0.0, x[kOmega + i], phi[i],
+                                          goal_.angular_velocity_radps[i], alpha_[i], alpha_[i]));
+    return t;
+  }
+
+  Control control(const State& x, double dt, GuidanceLaw law, double torque_scale) const noexcept {
+    Control u = Control::Zero();
+    const Eigen::Vector3d a_T =
+        law == GuidanceLaw::PerAxisBangBang ? bang_bang_accel(x, dt) : line_accel(x, dt);
+    const Quat q = x.segment<4>(kQuat);
+    Eigen::Vector3d f_B = rotation_matrix(q).transpose() * (mass_ * a_T);
+    u.segment<3>(kThrust) = f_B * box_scale(f_B, umax_);
+    if (torque_scale > 0.0) {
+      const Eigen::Vector3d alpha = attitude_accel(x, dt);
+      const Eigen::Vector3d w = x.segment<3>(kOmega);
+      Eigen::Vector3d tau = J_ * alpha + w.cross(J_ * w);
+      tau *= torque_scale * box_scale(tau, taumax_);
+      u.segment<3>(kTorque) = tau;
+    }
+    return u;
+  }
+
+ private:
+  //! Largest s in [0, 1] with |s b_i| <= lim_i.
+  static double box_scale(const Eigen::Vector3d& b, const Eigen::Vector3d& lim) noexcept {
+    double s = 1.0;
+    for (int i = 0; i < 3; ++i)
+      if (std::fabs(b[i]) * s > lim[i]) s = lim[i] / std::fabs(b[i]);
+    return s;
+  }
+
+  //! Mean acceleration of a bang-bang profile over the next h seconds (zero after its end).
+  static double mean_accel(const BangBangProfile& p, double h) noexcept {
+    if (!p.feasible || !(h > 0.0)) return 0.0;
+    const double h1 = std::fmin(p.t1, h);
+    const double h2 = std::fmin(p.t2, std::fmax(0.0, h - h1));
+    return (p.a1 * h1 + p.a2 * h2) / h;
+  }
+
+  Eigen::Vector3d bang_bang_accel(const State& x, double h) const noexcept {
+    Eigen::Vector3d a;
+    for (int i = 0; i < 3; ++i)
+      a[i] = mean_accel(bang_bang_profile(x[kPos + i], x[kVel + i], goal_.position_m[i],
+                                          goal_.velocity_mps[i], accel_, accel_),
+                        h);
+    return a;
+  }
+
+  //! Straight-line law: the velocity wanted is along the line to the goal with the speed that
+  //! still stops (or reaches the goal velocity) within the remaining distance; the command is
+  //! the acceleration that reaches it within the edge, capped at the thrust acceleration.
+  Eigen::Vector3d line_accel(const State& x, double h) const noexcept {
+    const Eigen::Vector3d d = goal_.position_m - x.segment<3>(kPos);
+    const double L = d.norm();
+    const Eigen::Vector3d v = x.segment<3>(kVel);
+    Eigen::Vector3d v_want = goal_.velocity_mps;
+    if (L > 1e-9) {
+      const double vg = goal_.velocity_mps.norm();
+      // Speed from which braking at 0.9 a over L ends at the goal speed (the margin absorbs the
+      // thrust the attitude cannot point along the line).
+      const double s = std::sqrt(vg * vg + 2.0 * 0.9 * accel_ * L);
+      v_want = d * (s / L);
+    }
+    Eigen::Vector3d a = (v_want - v) / std::fmax(h, 1e-9);
+    const double n = a.norm();
+    if (n > accel_) a *= accel_ / n;
+    return a;
+  }
+
+  Eigen::Vector3d attitude_error_body(const State& x) const noexcept {
+    // Rotation from the current attitude to the goal, in the body frame: q ⊗ exp(phi) = q_goal.
+    return rotation_vector_rad(quat_multiply(quat_conjugate(x.segment<4>(kQuat)), goal_.attitude));
+  }
+
+  Eigen::Vector3d attitude_accel(const State& x, double h) const noexcept {
+    const Eigen::Vector3d phi = attitude_error_body(x);
+    Eigen::Vector3d a;
+    for (int i = 0; i < 3; ++i)
+      a[i] = mean_accel(bang_bang_profile(0.0, x[kOmega + i], phi[i],
+                                          goal_.angular_velocity_radps[i], alpha_[i], alpha_[i]),
+                        h);
+    return a;
+  }
+
+  Eigen::Vector3d umax_, taumax_;
+  Eigen::Matrix3d J_, Jinv_;
+  Eigen::Vector3d alpha_ = Eigen::Vector3d::Zero();
+  double mass_ = 100.0;
+  double accel_ = 0.01;
+  GoalRegion goal_{};
+};
+
+//! Settings of RendezvousSampler (the `planner:` keys of the same names).
+struct SamplerOptions {
+  SamplerKind kind = SamplerKind::CornersUniform;
+  int corners = 8;             //!< bang-bang corners per expansion (CornersUniform)
+  int guided = 0;              //!< goal-directed samples per expansion (0: the paper's sampling)
+  GuidanceLaw law = GuidanceLaw::PerAxisBangBang;  //!< the objective's own translation law
+  double max_step_s = 5.0;     //!< longest edge, s
+  double min_step_s = 5.0;     //!< shortest edge, s
+  double step_fraction = 0.0;  //!< dt = clamp(step_fraction × time to go, min, max); 0: max_step_s
+};
+
+//! The sampler of the rendezvous facade (file comment); meets the Sampler interface of
+//! concepts.hpp with chosen durations.
+class RendezvousSampler {
+ public:
+  RendezvousSampler() : RendezvousSampler(SpacecraftParams{}, SamplerOptions{}) {}
+  RendezvousSampler(const SpacecraftParams& p, const SamplerOptions& o)
+      : opt_(o),
+        laws_(p),
+        uniform_(lower(p), upper(p)),
+        halton_(lower(p), upper(p)),
+        corners_(make_corners(p)) {}
+
+  void set_goal(const GoalRegion& g) noexcept { laws_.set_goal(g); }
+  void reset(std::uint64_t seed) noexcept {
+    uniform_.reset(seed);
+    halton_.reset(seed);
+  }
+  const SamplerOptions& options() const noexcept { return opt_; }
+  const GuidanceLaws& laws() const noexcept { return laws_; }
+
+  //! The edge duration from x (file comment).
+  double step_s(const State& x) const noexcept {
+    if (!(opt_.step_fraction > 0.0)) return opt_.max_step_s;
+    const double t = opt_.step_fraction * laws_.time_to_go_s(x);
+    return std::fmin(opt_.max_step_s, std::fmax(opt_.min_step_s, t));
+  }
+
+  void operator()(const State& x, std::uint32_t node, int k, int n, Control& out,
+                  double& dt_s) noexcept {
+    if (k == 0 || node != last_node_) {  // one schedule per expansion
+      last_node_ = node;
+      last_dt_ = step_s(x);
+    }
+    dt_s = last_dt_;
+    if (k < opt_.guided) {
+      const GuidanceLaw other = opt_.law == GuidanceLaw::PerAxisBangBang
+                                    ? GuidanceLaw::StraightLine
+                                    : GuidanceLaw::PerAxisBangBang;
+      const GuidanceLaw law = k == 1 ? other : opt_.law;
+      const double torque = k <= 1 ? 1.0 : (k == 2 ? 0.5 : 0.0);
+      out = laws_.control(x, dt_s, law, torque);
+      return;
+    }
+    k -= opt_.guided;
+    n -= opt_.guided;
+    switch (opt_.kind) {
+      case SamplerKind::Uniform: uniform_(x, node, k, n, out); return;
+      case SamplerKind::Halton: halton_(x, node, k, n, out); return;
+      case SamplerKind::CornersUniform:
+        if (k < opt_.corners && !corners_.empty()) {
+          // walk the corner set from a per-vertex offset so every corner gets used
+          const std::size_t i =
+              (static_cast<std::size_t>(node) * 7u + static_cast<std::size_t>(k)) % corners_.size();
+          out = corners_[i];
+        } else {
+          uniform_(x, node, k, n, out);
+        }
+        return;
+    }
+  }
+
+ private:
+  static Control lower(const SpacecraftParams& p) {
+    Control c;
+    c << -p.max_thrust_N, -p.max_torque_Nm;
+    return c;
+  }
+  static Control upper(const SpacecraftParams& p) {
+    Control c;
+    c << p.max_thrust_N, p.max_torque_Nm;
+    return c;
+  }
+  //! Thrust corners (8) with zero torque, the 6 single-axis torques, and zero.
+  static std::vector<Control> make_corners(const SpacecraftParams& p) {
+    std::vector<Control> out;
+    const Eigen::Vector3d u = p.max_thrust_N, t = p.max_torque_Nm;
+    for (int m = 0; m < 8; ++m) {
+      Control c = Control::Zero();
+      for (int i = 0; i < 3; ++i) c[kThrust + i] = ((m >> i) & 1) ? u[i] : -u[i];
+      out.push_back(c);
+    }
+    for (int i = 0; i < 3; ++i)
+      for (double s : {1.0, -1.0}) {
+        Control c = Control::Zero();
+        c[kTorque + i] = s * t[i];
+        out.push_back(c);
+      }
+    out.push_back(Control::Zero());
+    return out;
+  }
+
+  SamplerOptions opt_;
+  GuidanceLaws laws_;
+  UniformBoxSampler<Control> uniform_;
+  HaltonSampler<Control> halton_;
+  std::vector<Control> corners_;
+  std::uint32_t last_node_ = 0xFFFFFFFFu;
+  double last_dt_ = 0.0;
+};
+
+}  // namespace sbmpo::spacecraft
