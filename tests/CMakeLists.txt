@@ -43,3 +43,9 @@ endif()
 if(SBMPO_BUILD_CLI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)
 endif()
+
+# The independent trajectory verifier (scripts/verify, Python, stdlib unittest + numpy/PyYAML).
+add_test(NAME verify_unit
+         COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/scripts/verify/tests
+                 -t ${PROJECT_SOURCE_DIR}/scripts/verify)
+set_tests_properties(verify_unit PROPERTIES LABELS unit TIMEOUT 300)
