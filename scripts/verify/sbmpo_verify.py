@@ -3,6 +3,7 @@
 
     sbmpo_verify.py SCENARIO.yaml PLAN.csv [--json OUT.json] [--quiet]
                     [--substeps-per-second K] [--applied-controls] [--no-goal]
+                    [--replay-position-tol-m M] [--replay-velocity-tol-mps MPS]
     sbmpo_verify.py --batch PAIRS.txt [--json OUT.json] [same options]
 
 PAIRS.txt: one pair per line, "scenario.yaml plan.csv" (shell-style quoting for paths with
@@ -34,6 +35,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from sbmpo_verifier import InputError, verify  # noqa: E402
+from sbmpo_verifier.scenario import load_scenario  # noqa: E402
 
 __all__ = ["verify", "InputError", "main"]
 
@@ -60,25 +62,52 @@ def _parser():
     p.add_argument("--applied-controls", action="store_true",
                    help="controls include actuator dispersions: allow 10%% over the limits")
     p.add_argument("--no-goal", action="store_true", help="skip the goal check")
+    p.add_argument("--replay-position-tol-m", type=float, default=1e-3, metavar="M",
+                   help="largest replay position deviation, default 1e-3 m")
+    p.add_argument("--replay-velocity-tol-mps", type=float, default=1e-4, metavar="MPS",
+                   help="largest replay velocity deviation, default 1e-4 m/s")
     return p
 
 
 def _options(args):
-    if not args.substeps_per_second > 0:
-        raise _UsageError("--substeps-per-second must be positive")
+    for name in ("substeps_per_second", "replay_position_tol_m", "replay_velocity_tol_mps"):
+        value = getattr(args, name)
+        if not (value > 0 and value < float("inf")):
+            raise _UsageError("--%s must be a positive number" % name.replace("_", "-"))
     return {"substeps_per_second": args.substeps_per_second,
-            "applied_controls": args.applied_controls, "check_goal": not args.no_goal}
+            "applied_controls": args.applied_controls, "check_goal": not args.no_goal,
+            "replay_position_tol_m": args.replay_position_tol_m,
+            "replay_velocity_tol_mps": args.replay_velocity_tol_mps}
 
 
-def _one(scenario, plan, opts):
-    """(report, exit code) of one pair; invalid input gives an error report and code 2."""
+def _one(scenario, plan, opts, cache=None):
+    """(report, exit code) of one pair; invalid input gives an error report and code 2.
+
+    cache (batch mode): parsed scenarios (with their meshes) by path, reused while the
+    scenario file is unchanged.
+    """
     t0 = time.perf_counter()
     try:
-        report = verify(scenario, plan, **opts)
+        report = verify(_cached_scenario(scenario, cache), plan, **opts)
     except InputError as e:
         return {"scenario": scenario, "plan": plan, "verified": False, "error": str(e)}, 2
     report["verify_time_s"] = time.perf_counter() - t0
     return report, 0 if report["verified"] else 1
+
+
+def _cached_scenario(path, cache):
+    if cache is None:
+        return path
+    try:
+        stamp = os.stat(path).st_mtime_ns
+    except OSError:
+        return path                      # let verify() report it
+    key = os.path.abspath(path)
+    hit = cache.get(key)
+    if hit is None or hit[0] != stamp:
+        hit = (stamp, load_scenario(path))
+        cache[key] = hit
+    return hit[1]
 
 
 def _print(report, code, quiet, prefix=""):
@@ -168,9 +197,9 @@ def main(argv=None):
 
 def _batch(args, opts):
     pairs = _read_pairs(args.batch)
-    reports, worst = [], 0
+    reports, worst, cache = [], 0, {}
     for scenario, plan in pairs:
-        report, code = _one(scenario, plan, opts)
+        report, code = _one(scenario, plan, opts, cache)
         _print(report, code, args.quiet)
         reports.append(report)
         worst = max(worst, code)

@@ -94,8 +94,12 @@ def closing_speed_rule(ap, poses, tol_mps):
     sel = rho >= TINY_RANGE_M
     s = -np.einsum("ij,ij->i", poses.v[sel], rel[sel]) / rho[sel]
     limit = np.maximum(ap.closing_speed["floor_mps"], ap.closing_speed["per_m"] * rho[sel])
+    skipped = int((~sel).sum())
     res = _worst(limit - s, poses.t[sel], poses.row[sel], "m/s", tol_mps,
-                 {"skipped_at_port": int((~sel).sum())})
+                 {"skipped_at_port": skipped})
+    if skipped:
+        res["note_port"] = ("%d evaluated pose(s) within 1e-9 m of the port have no closing "
+                            "direction and were skipped" % skipped)
     if res["margin"] is not None:
         k = int(np.argmin(limit - s))
         res.update({"closing_speed_mps": float(s[k]), "limit_mps": float(limit[k]),

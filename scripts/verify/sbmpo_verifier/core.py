@@ -305,6 +305,8 @@ class _Verification:
                              ap.cone["range_m"], self._where(res["row"], res["t_s"])))
         if ap.closing_speed is not None:
             res = appr.closing_speed_rule(ap, poses, o["speed_tol_mps"])
+            if res.get("note_port"):
+                self.report["notes"].append("approach.closing_speed: " + res["note_port"])
             self._record("approach.closing_speed", res, "closing at %s m/s, limit %s m/s at "
                          "range %s m%s" % (_fmt(res.get("closing_speed_mps")),
                                            _fmt(res.get("limit_mps")),

@@ -30,6 +30,9 @@ c = cos nt, s = sin nt:
     vx = 3 n s x0 + c vx0 + 2 s vy0
     vy = -6 n (1 - c) x0 - 2 s vx0 + (4c - 3) vy0
     vz = -n s z0 + c vz0
+
+(evaluated with 1 - c = 2 sin^2(nt/2) and a series for s - nt at small nt, so that a small
+mean motion loses no digits; (4s - 3nt)/n = 4(s - nt)/n + t.)
 """
 import math
 
@@ -167,10 +170,21 @@ def free_drift(n, r0, v0, t):
     vx0, vy0, vz0 = v0[..., 0], v0[..., 1], v0[..., 2]
     nt = n * t
     c, s = np.cos(nt), np.sin(nt)
-    x = (4.0 - 3.0 * c) * x0 + s / n * vx0 + 2.0 * (1.0 - c) / n * vy0
-    y = 6.0 * (s - nt) * x0 + y0 - 2.0 * (1.0 - c) / n * vx0 + (4.0 * s - 3.0 * nt) / n * vy0
+    omc = 2.0 * np.sin(0.5 * nt) ** 2                 # 1 - cos nt, without cancellation
+    smx = _sin_minus_x(nt)                            # sin nt - nt, without cancellation
+    x = (1.0 + 3.0 * omc) * x0 + s / n * vx0 + 2.0 * omc / n * vy0
+    y = 6.0 * smx * x0 + y0 - 2.0 * omc / n * vx0 + (4.0 * smx / n + 1.0 * t) * vy0
     z = c * z0 + s / n * vz0
     vx = 3.0 * n * s * x0 + c * vx0 + 2.0 * s * vy0
-    vy = -6.0 * n * (1.0 - c) * x0 - 2.0 * s * vx0 + (4.0 * c - 3.0) * vy0
+    vy = -6.0 * n * omc * x0 - 2.0 * s * vx0 + (1.0 - 4.0 * omc) * vy0
     vz = -n * s * z0 + c * vz0
     return np.stack([x, y, z], axis=-1), np.stack([vx, vy, vz], axis=-1)
+
+
+def _sin_minus_x(x):
+    """sin x - x, by its Taylor series where the difference would cancel (|x| < 0.1)."""
+    x = np.asarray(x, dtype=float)
+    x2 = x * x
+    series = -x * x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0 * (
+        1.0 - x2 / 110.0))))
+    return np.where(np.abs(x) < 0.1, series, np.sin(x) - x)

@@ -439,3 +439,31 @@ def plane_lower_bound(centers, Rs, half, half_diagonal, d, closest):
     n = n / safe[:, None]
     proj = np.abs(np.einsum("pi,pik->pk", n, Rs)) @ np.asarray(half)
     return np.where(d > 1e-12, d - proj, d - half_diagonal)
+
+
+def box_triangle_separation_np(centers, Rs, half, tris, chunk=50000):
+    """Largest separation of boxes and triangles over the 13 separating axes, vectorised.
+
+    centers (K, 3), Rs (K, 3, 3) box rotations, half (3,), tris (K, 3, 3). Projections on a
+    unit axis are 1-Lipschitz, so a positive value is a lower bound of the distance; in
+    contact it equals minus the penetration depth (the exact separating-axis result).
+    """
+    out = np.empty(len(centers))
+    half = np.asarray(half, dtype=float)
+    for s in range(0, len(centers), chunk):
+        c, R, v = centers[s:s + chunk], Rs[s:s + chunk], tris[s:s + chunk]
+        e = np.stack([v[:, 1] - v[:, 0], v[:, 2] - v[:, 1], v[:, 0] - v[:, 2]], axis=1)
+        box_axes = np.transpose(R, (0, 2, 1))                      # (K, 3 axes, 3)
+        normal = np.cross(e[:, 0], e[:, 1])[:, None, :]
+        crosses = np.cross(box_axes[:, :, None, :], e[:, None, :, :]).reshape(-1, 9, 3)
+        axes = np.concatenate([box_axes, normal, crosses], axis=1)  # (K, 13, 3)
+        n = np.linalg.norm(axes, axis=2)
+        scale = np.linalg.norm(e, axis=2).max(axis=1)[:, None] ** 2
+        ok = n > 1e-9 * np.maximum(scale, 1.0)
+        axes = axes / np.where(ok, n, 1.0)[:, :, None]
+        pc = np.einsum("kaj,kj->ka", axes, c)
+        rb = np.abs(np.einsum("kaj,kij->kai", axes, box_axes)) @ half
+        pt = np.einsum("kaj,kvj->kav", axes, v)
+        sep = np.maximum(pt.min(axis=2) - (pc + rb), (pc - rb) - pt.max(axis=2))
+        out[s:s + chunk] = np.where(ok, sep, -np.inf).max(axis=1)
+    return out

@@ -6,9 +6,10 @@ Placement: a file vertex ``p`` is placed in the target frame at
 Inside test: the mesh is split into connected components (triangles sharing an edge, with
 vertices welded when their coordinates are equal). A component is *closed* when every edge
 is used by exactly two of its triangles. A point is inside the mesh when it is inside any
-closed component, judged by ray-casting parity along three fixed, skewed directions (majority
-vote, so that a ray grazing an edge or a vertex cannot flip the answer alone). Open components
-(plates, surfaces) have no inside.
+closed component, judged by ray-casting parity along a fixed, skewed direction; a ray that
+passes within 1e-9 (barycentric) of an edge or a vertex, or starts on the surface, is cast again
+along a second and then a third direction (majority of the three if all are ambiguous). Open
+components (plates, surfaces) have no inside.
 """
 import os
 import struct
@@ -31,7 +32,30 @@ class Mesh:
         centres = self.tris.mean(axis=1)
         self.tri_centre = centres
         self.tri_radius = np.linalg.norm(self.tris - centres[:, None, :], axis=2).max(axis=1)
-        self.closed_components = [c for c in _components(self.tris) if _is_closed(self.tris[c])]
+        ids = _welded(self.tris)
+        self.closed_components = [c for c in _components(ids) if _is_closed(ids[c])]
+        self._build_clusters()
+
+    def _build_clusters(self, leaf=64):
+        """Spatial clusters of at most ``leaf`` triangles (median splits along the longest
+        side of the centroids' box), each with a sphere enclosing its triangles:
+        cluster k holds triangles cluster_order[cluster_start[k]:cluster_start[k + 1]]."""
+        todo, leaves = [np.arange(len(self.tris))], []
+        while todo:
+            ids = todo.pop()
+            if len(ids) <= leaf:
+                leaves.append(ids)
+                continue
+            c = self.tri_centre[ids]
+            axis = int(np.argmax(c.max(axis=0) - c.min(axis=0)))
+            order = ids[np.argsort(c[:, axis], kind="stable")]
+            todo += [order[:len(order) // 2], order[len(order) // 2:]]
+        self.cluster_order = np.concatenate(leaves)
+        self.cluster_start = np.cumsum([0] + [len(x) for x in leaves])
+        self.cluster_centre = np.array([self.tri_centre[x].mean(axis=0) for x in leaves])
+        self.cluster_radius = np.array([
+            (np.linalg.norm(self.tri_centre[x] - cc, axis=1) + self.tri_radius[x]).max()
+            for x, cc in zip(leaves, self.cluster_centre)]) * (1 + 1e-12) + 1e-12
 
     @property
     def closed(self):
@@ -132,9 +156,19 @@ def _parse_obj(data):
 # --------------------------------------------------------------------------- topology
 
 
+def _unique_rows(a):
+    """np.unique(a, axis=0, return_inverse=True, return_counts=True) for a contiguous 2-D
+    array, through a byte view of each row (much faster than axis=0)."""
+    a = np.ascontiguousarray(a)
+    view = a.view(np.dtype((np.void, a.dtype.itemsize * a.shape[1]))).ravel()
+    _, inverse, counts = np.unique(view, return_inverse=True, return_counts=True)
+    return inverse, counts
+
+
 def _welded(tris):
-    """Vertex ids (N, 3): equal coordinates give equal ids."""
-    _, inverse = np.unique(tris.reshape(-1, 3), axis=0, return_inverse=True)
+    """Vertex ids (N, 3): equal coordinates give equal ids (-0.0 is taken as 0.0)."""
+    pts = tris.reshape(-1, 3) + 0.0
+    inverse, _ = _unique_rows(pts)
     return inverse.reshape(-1, 3)
 
 
@@ -145,33 +179,46 @@ def _edges(ids):
     return np.sort(e, axis=1), tri
 
 
-def _components(tris):
-    ids = _welded(tris)
+def _components(ids):
+    """Triangle index arrays of the edge-connected components.
+
+    Vectorised union-find: every round, each root that shares an edge with a smaller root is
+    hooked under the smallest such root, then the pointers are compressed to roots; repeat
+    until the two triangles of every shared edge have the same root.
+    """
     edges, tri = _edges(ids)
-    parent = list(range(len(tris)))
-
-    def find(a):
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        return a
-
     order = np.lexsort((edges[:, 1], edges[:, 0]))
     e, t = edges[order], tri[order]
-    same = np.all(e[1:] == e[:-1], axis=1)
-    for k in np.nonzero(same)[0]:
-        ra, rb = find(int(t[k])), find(int(t[k + 1]))
-        if ra != rb:
-            parent[ra] = rb
-    roots = np.array([find(i) for i in range(len(tris))])
-    return [np.nonzero(roots == r)[0] for r in np.unique(roots)]
+    same = np.nonzero(np.all(e[1:] == e[:-1], axis=1))[0]
+    a, b = t[same], t[same + 1]
+    parent = np.arange(len(ids))
+    while True:
+        ra, rb = parent[a], parent[b]
+        differ = ra != rb
+        if not np.any(differ):
+            break
+        hi = np.maximum(ra, rb)[differ]
+        lo = np.minimum(ra, rb)[differ]
+        o = np.argsort(hi, kind="stable")
+        hi, lo = hi[o], lo[o]
+        first = np.concatenate([[True], hi[1:] != hi[:-1]])
+        roots = hi[first]
+        parent[roots] = np.minimum(parent[roots],
+                                   np.minimum.reduceat(lo, np.nonzero(first)[0]))
+        while True:                                  # compress to roots
+            jumped = parent[parent]
+            if np.array_equal(jumped, parent):
+                break
+            parent = jumped
+    return [np.nonzero(parent == r)[0] for r in np.unique(parent)]
 
 
-def _is_closed(tris):
-    if len(tris) < 4:
+def _is_closed(ids):
+    """Closed: at least 4 triangles and every edge used by exactly two (ids: welded)."""
+    if len(ids) < 4:
         return False
-    edges, _ = _edges(_welded(tris))
-    _, counts = np.unique(edges, axis=0, return_counts=True)
+    edges, _ = _edges(ids)
+    _, counts = _unique_rows(edges)
     return bool(np.all(counts == 2))
 
 
@@ -194,27 +241,72 @@ def inside(mesh, points):
         lo, hi = tris.reshape(-1, 3).min(axis=0), tris.reshape(-1, 3).max(axis=0)
         cand = np.nonzero(box & np.all((points >= lo) & (points <= hi), axis=1) & ~result)[0]
         if len(cand):
-            votes = sum(_crossings(tris, points[cand], d) % 2 for d in _RAY_DIRECTIONS)
-            result[cand] = votes >= 2
+            result[cand] = _parity_vote(tris, points[cand])
     return result
 
 
-def _crossings(tris, points, direction, chunk=200000):
-    """Number of triangles each ray points + s direction (s > 0) crosses (Moller-Trumbore)."""
+def _parity_vote(tris, points):
+    """Inside by ray parity. A ray that passes within 1e-9 (barycentric) of an edge or a
+    vertex, or starts on the surface, is ambiguous: the point is cast again along the next
+    direction; a point ambiguous along all three takes the majority of the three parities."""
+    votes = np.zeros((len(points), len(_RAY_DIRECTIONS)), dtype=bool)
+    final = np.zeros(len(points), dtype=bool)
+    todo = np.arange(len(points))
+    for k, direction in enumerate(_RAY_DIRECTIONS):
+        count, ambiguous = _crossings(tris, points[todo], direction)
+        votes[todo, k] = count % 2 == 1
+        final[todo[~ambiguous]] = votes[todo[~ambiguous], k]
+        todo = todo[ambiguous]
+        if not len(todo):
+            return final
+    final[todo] = votes[todo].sum(axis=1) * 2 > len(_RAY_DIRECTIONS)
+    return final
+
+
+def _crossings(tris, points, direction, chunk=4000000):
+    """Triangles crossed by each ray points + s direction (s > 0), and an ambiguity flag.
+
+    A ray can only cross triangles whose bounding sphere it passes through; those pairs are
+    selected with one matrix product, then tested with the Moller-Trumbore equations.
+    """
     a, e1, e2 = tris[:, 0], tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]
-    pvec = np.cross(direction, e2)                    # (T, 3)
+    centre = tris.mean(axis=1)
+    radius = np.linalg.norm(tris - centre[:, None, :], axis=2).max(axis=1) * (1 + 1e-9) + 1e-12
+    pvec = np.cross(direction, e2)
     det = np.einsum("ij,ij->i", e1, pvec)
-    ok = np.abs(det) > 1e-300
-    inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+    scale = np.linalg.norm(e1, axis=1) * np.linalg.norm(e2, axis=1)
     counts = np.zeros(len(points), dtype=int)
+    ambiguous = np.zeros(len(points), dtype=bool)
     step = max(1, chunk // max(1, len(tris)))
     for s in range(0, len(points), step):
         p = points[s:s + step]
-        tvec = p[:, None, :] - a[None, :, :]           # (P, T, 3)
-        u = np.einsum("ptk,tk->pt", tvec, pvec) * inv
-        qvec = np.cross(tvec, e1[None, :, :])
-        v = np.einsum("k,ptk->pt", direction, qvec) * inv
-        t = np.einsum("ptk,tk->pt", qvec, e2) * inv
-        hit = ok & (u >= 0.0) & (v >= 0.0) & (u + v <= 1.0) & (t > 0.0)
-        counts[s:s + step] = hit.sum(axis=1)
-    return counts
+        o = centre.mean(axis=0)
+        w0 = centre - o                                  # (T, 3)
+        p0 = p - o                                       # (P, 3)
+        along = (w0 @ direction)[None, :] - (p0 @ direction)[:, None]
+        dist2 = ((w0 * w0).sum(1)[None, :] + (p0 * p0).sum(1)[:, None] - 2.0 * p0 @ w0.T
+                 - along * along)
+        slack = 1e-9 * ((w0 * w0).sum(1)[None, :] + (p0 * p0).sum(1)[:, None]) + 1e-12
+        pi, ti = np.nonzero((along >= -radius[None, :]) & (dist2 <= radius[None, :] ** 2 + slack))
+        if not len(pi):
+            continue
+        tvec = p[pi] - a[ti]
+        dt = det[ti]
+        flat = np.abs(dt) <= 1e-12 * scale[ti]
+        inv = 1.0 / np.where(flat, 1.0, dt)
+        u = np.einsum("ij,ij->i", tvec, pvec[ti]) * inv
+        qvec = np.cross(tvec, e1[ti])
+        v = (qvec @ direction) * inv
+        t = np.einsum("ij,ij->i", qvec, e2[ti]) * inv
+        eps = 1e-9
+        hit = ~flat & (u >= 0.0) & (v >= 0.0) & (u + v <= 1.0) & (t > 0.0)
+        near = ~flat & (u >= -eps) & (v >= -eps) & (u + v <= 1.0 + eps) & (t > -eps) & (
+            (np.abs(u) <= eps) | (np.abs(v) <= eps) | (np.abs(1.0 - u - v) <= eps)
+            | (np.abs(t) <= eps))
+        np.add.at(counts, s + pi[hit], 1)
+        ambiguous[s + pi[near]] = True
+        # a ray lying in the plane of a triangle it passes through is ambiguous too
+        inplane = flat & (np.abs(np.einsum("ij,ij->i", tvec, np.cross(e1[ti], e2[ti])))
+                          <= 1e-9 * scale[ti] * (np.linalg.norm(tvec, axis=1) + 1.0))
+        ambiguous[s + pi[inplane]] = True
+    return counts, ambiguous

@@ -24,6 +24,33 @@ def _poses(rng, n, center, spread):
                           np.arange(n))
 
 
+def icosphere(levels):
+    """Triangles (N, 3, 3) of a unit icosphere, 20 * 4**levels faces, outward oriented."""
+    t = (1 + 5 ** 0.5) / 2
+    v = [np.array(p, float) / np.linalg.norm(p) for p in
+         [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t), (0, -1, -t),
+          (0, 1, -t), (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]]
+    f = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4),
+         (11, 10, 2), (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8),
+         (3, 8, 9), (4, 9, 5), (2, 4, 11), (6, 2, 10), (8, 6, 7), (9, 8, 1)]
+    for _ in range(levels):
+        mid, nf = {}, []
+
+        def m(a, b):
+            key = (min(a, b), max(a, b))
+            if key not in mid:
+                p = v[a] + v[b]
+                v.append(p / np.linalg.norm(p))
+                mid[key] = len(v) - 1
+            return mid[key]
+        for a, b, c in f:
+            ab, bc, ca = m(a, b), m(b, c), m(c, a)
+            nf += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
+        f = nf
+    v = np.array(v)
+    return v[np.array(f)]
+
+
 def _spacecraft(size=(1.0, 0.8, 1.4)):
     return scenario.load_scenario(h.base_scenario(spacecraft={"size": list(size)}),
                                   load_meshes=False).spacecraft
@@ -101,6 +128,38 @@ class TestPrunedSearch(unittest.TestCase):
                     vals.append(min(geo.box_triangle_clearance(b, t) for t in tris))
             self.assertAlmostEqual(got, min(vals), delta=1e-12)
             self.assertEqual(p, int(np.argmin(vals)))
+
+    def test_mesh_with_many_clusters(self):
+        rng = np.random.default_rng(25)
+        sp = _spacecraft()
+        mesh = meshes.Mesh(icosphere(2) * 4.0 + np.array([1.0, -2.0, 0.5]))
+        self.assertEqual(len(mesh.tris), 320)
+        self.assertGreater(len(mesh.cluster_centre), 4)
+        self.assertEqual(sorted(mesh.cluster_order), list(range(320)))
+        for k in range(len(mesh.cluster_centre)):
+            ids = mesh.cluster_order[mesh.cluster_start[k]:mesh.cluster_start[k + 1]]
+            far = np.linalg.norm(mesh.tris[ids] - mesh.cluster_centre[k], axis=2).max()
+            self.assertLessEqual(far, mesh.cluster_radius[k])
+        ob = scenario.Obstacle(0, "mesh", False, file="icosphere", mesh=mesh,
+                               center=(1.0, -2.0, 0.5), q=(1.0, 0, 0, 0), scale=(4.0,) * 3)
+        for _ in range(2):
+            poses = _poses(rng, 40, (1.0, -2.0, 6.0), 6.0)
+            got, p, _ = clearance.min_clearance(poses, sp, ob)
+            tris = [geo.Triangle(*t) for t in mesh.tris]
+            vals = [min(geo.box_triangle_clearance(geo.Box(poses.r[i], poses.R[i], sp.half), t)
+                        for t in tris) for i in range(len(poses))]
+            self.assertFalse(np.any(meshes.inside(mesh, poses.r)))
+            self.assertAlmostEqual(got, min(vals), delta=1e-12)
+
+    def test_components(self):
+        sphere = icosphere(1)
+        soup = np.concatenate([sphere, sphere + 5.0, np.array([[[9, 9, 9], [10, 9, 9],
+                                                                 [9, 10, 9]]], float)])
+        m = meshes.Mesh(soup)
+        self.assertEqual(len(m.closed_components), 2)
+        self.assertEqual(sorted(len(c) for c in m.closed_components), [80, 80])
+        got = meshes.inside(m, np.array([[0, 0, 0], [5, 5, 5], [2.5, 2.5, 2.5], [9.2, 9.2, 9]]))
+        self.assertEqual(list(got), [True, True, False, False])
 
     def test_box_entirely_inside_a_closed_mesh_is_contact(self):
         path = os.path.join(h.REPO_TEST_DATA, "cube.obj")
