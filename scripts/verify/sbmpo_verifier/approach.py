@@ -27,6 +27,11 @@ Definitions (p the port position, a the unit port axis, both in T; rho = |r - p|
   in [t_k - 1, t_k + 1] around every sampled local minimum (the interval ends included).
   margin = min distance - radius_m (m).
 
+Cone, closing speed, keep-out and plume are evaluated at the dense poses of sampling.py (the
+replayed trajectory, Hermite positions and velocities, slerped attitudes), then refined on the
+continuous curve around the worst pose (two zooms of 65 points each, see _rule), so that the
+2 cm pose spacing does not hide part of a violation.
+
 Each rule reports its worst margin, where it occurs, and passes when margin >= -tolerance
 (1e-3 deg for angles, 1e-5 m/s for speeds, 1e-3 m for distances by default). These
 tolerances exist only for the floating-point and integration differences between the
@@ -61,92 +66,160 @@ def corridor_mask(ap, r):
     return (rho <= ap.cone["range_m"]) & ((rho < TINY_RANGE_M) | (ang <= ap.cone["half_angle_deg"]))
 
 
+def _not_applicable(unit, tol, extra=None):
+    res = {"unit": unit, "tolerance": tol, "evaluated": 0, "pass": True, "margin": None,
+           "t_s": None, "row": None,
+           "note": "not applicable: no evaluated point falls under the rule"}
+    res.update(extra or {})
+    return res
+
+
 def _worst(margin, t, row, unit, tol, extra=None):
     """Result dict of a rule from its margins at evaluated points (may be empty)."""
-    res = {"unit": unit, "tolerance": tol, "evaluated": int(len(margin))}
     if len(margin) == 0:
-        res.update({"pass": True, "margin": None, "t_s": None, "row": None,
-                    "note": "not applicable: no evaluated point falls under the rule"})
-    else:
-        k = int(np.argmin(margin))
-        res.update({"pass": bool(margin[k] >= -tol), "margin": float(margin[k]),
-                    "t_s": float(t[k]), "row": int(row[k])})
-    if extra:
-        res.update(extra)
+        return _not_applicable(unit, tol, extra)
+    k = int(np.argmin(margin))
+    res = {"unit": unit, "tolerance": tol, "evaluated": int(len(margin)),
+           "pass": bool(margin[k] >= -tol), "margin": float(margin[k]), "t_s": float(t[k]),
+           "row": int(row[k])}
+    res.update(extra or {})
     return res
 
 
-def cone_rule(ap, poses, tol_deg):
-    rel = poses.r - np.asarray(ap.port_position)
-    rho = np.linalg.norm(rel, axis=1)
-    sel = rho <= ap.cone["range_m"]
-    ang = np.where(rho[sel] < TINY_RANGE_M, 0.0,
-                   _angle_deg(rel[sel], np.broadcast_to(ap.port_axis, rel[sel].shape)))
-    res = _worst(ap.cone["half_angle_deg"] - ang, poses.t[sel], poses.row[sel], "deg", tol_deg)
-    if res["margin"] is not None:
-        res["angle_deg"] = ap.cone["half_angle_deg"] - res["margin"]
+def _rule(evaluate, poses, trajectory, unit, tol, extra_poses=None):
+    """Evaluate a rule at the dense poses, refine around the worst one, build the result.
+
+    evaluate(poses) -> dict of arrays: "margin" (+inf where the rule does not apply) and any
+    values to report at the worst point. Refinement: 65 poses of the continuous trajectory
+    between the worst pose's neighbours, then 65 more around the best of those (a 2 cm pose
+    spacing becomes about 5 um), so the reported worst value is that of the curve, not of
+    the sampling. extra_poses: further exact poses evaluated without refinement.
+    """
+    ev = evaluate(poses)
+    margin = ev["margin"]
+    applies = np.isfinite(margin)
+    best = None
+    if np.any(applies):
+        k = int(np.argmin(np.where(applies, margin, np.inf)))
+        best = _pick(ev, poses, k)
+        if trajectory is not None and len(poses) > 1:
+            lo, hi = poses.u[max(k - 1, 0)], poses.u[min(k + 1, len(poses) - 1)]
+            for _ in range(2):
+                u = np.linspace(lo, hi, 65)
+                sub = trajectory.at(u)
+                ev2 = evaluate(sub)
+                i = int(np.argmin(ev2["margin"]))
+                if ev2["margin"][i] < best["margin"]:
+                    best = _pick(ev2, sub, i)
+                step = (hi - lo) / 64.0
+                lo, hi = max(lo, u[i] - step), min(hi, u[i] + step)
+    evaluated = int(applies.sum())
+    if extra_poses is not None and len(extra_poses):
+        ev3 = evaluate(extra_poses)
+        finite = np.isfinite(ev3["margin"])
+        evaluated += int(finite.sum())
+        if np.any(finite):
+            i = int(np.argmin(ev3["margin"]))
+            if best is None or ev3["margin"][i] < best["margin"]:
+                best = _pick(ev3, extra_poses, i)
+    if best is None:
+        return _not_applicable(unit, tol)
+    res = {"unit": unit, "tolerance": tol, "evaluated": evaluated,
+           "pass": bool(best["margin"] >= -tol)}
+    res.update(best)
     return res
 
 
-def closing_speed_rule(ap, poses, tol_mps):
+def _pick(ev, poses, k):
+    out = {key: _scalar(values[k]) for key, values in ev.items()}
+    out["t_s"] = float(poses.t[k])
+    out["row"] = int(poses.row[k])
+    return out
+
+
+def _scalar(x):
+    return x.item() if hasattr(x, "item") else x
+
+
+def _port_geometry(ap, poses):
     rel = poses.r - np.asarray(ap.port_position)
-    rho = np.linalg.norm(rel, axis=1)
-    sel = rho >= TINY_RANGE_M
-    s = -np.einsum("ij,ij->i", poses.v[sel], rel[sel]) / rho[sel]
-    limit = np.maximum(ap.closing_speed["floor_mps"], ap.closing_speed["per_m"] * rho[sel])
-    skipped = int((~sel).sum())
-    res = _worst(limit - s, poses.t[sel], poses.row[sel], "m/s", tol_mps,
-                 {"skipped_at_port": skipped})
+    return rel, np.linalg.norm(rel, axis=1)
+
+
+def cone_rule(ap, poses, tol_deg, trajectory=None):
+    half, rng = ap.cone["half_angle_deg"], ap.cone["range_m"]
+
+    def evaluate(p):
+        rel, rho = _port_geometry(ap, p)
+        ang = np.where(rho < TINY_RANGE_M, 0.0,
+                       _angle_deg(rel, np.broadcast_to(ap.port_axis, rel.shape)))
+        return {"margin": np.where(rho <= rng, half - ang, np.inf), "angle_deg": ang,
+                "range_m": rho}
+
+    return _rule(evaluate, poses, trajectory, "deg", tol_deg)
+
+
+def closing_speed_rule(ap, poses, tol_mps, trajectory=None):
+    per_m, floor = ap.closing_speed["per_m"], ap.closing_speed["floor_mps"]
+
+    def evaluate(p):
+        rel, rho = _port_geometry(ap, p)
+        ok = rho >= TINY_RANGE_M
+        s = -np.einsum("ij,ij->i", p.v, rel) / np.where(ok, rho, 1.0)
+        limit = np.maximum(floor, per_m * rho)
+        return {"margin": np.where(ok, limit - s, np.inf), "closing_speed_mps": s,
+                "limit_mps": limit, "range_m": rho}
+
+    res = _rule(evaluate, poses, trajectory, "m/s", tol_mps)
+    skipped = int((_port_geometry(ap, poses)[1] < TINY_RANGE_M).sum())
+    res["skipped_at_port"] = skipped
     if skipped:
         res["note_port"] = ("%d evaluated pose(s) within 1e-9 m of the port have no closing "
                             "direction and were skipped" % skipped)
-    if res["margin"] is not None:
-        k = int(np.argmin(limit - s))
-        res.update({"closing_speed_mps": float(s[k]), "limit_mps": float(limit[k]),
-                    "range_m": float(rho[sel][k])})
     return res
 
 
-def keep_out_rule(ap, poses, in_corridor, tol_m):
-    sel = ~in_corridor
-    dist = np.linalg.norm(poses.r[sel] - np.asarray(ap.keep_out["center"]), axis=1)
-    return _worst(dist - ap.keep_out["radius_m"], poses.t[sel], poses.row[sel], "m", tol_m)
+def keep_out_rule(ap, poses, tol_m, trajectory=None):
+    center, radius = np.asarray(ap.keep_out["center"]), ap.keep_out["radius_m"]
+
+    def evaluate(p):
+        dist = np.linalg.norm(p.r - center, axis=1)
+        return {"margin": np.where(corridor_mask(ap, p.r), np.inf, dist - radius),
+                "distance_m": dist}
+
+    return _rule(evaluate, poses, trajectory, "m", tol_m)
 
 
-def plume_rule(ap, poses, controls, max_thrust, extra_points, tol_deg):
-    """extra_points: (t, r, R, row) arrays of row-end states with their row's control."""
-    t = np.concatenate([poses.t, extra_points[0]])
-    r = np.concatenate([poses.r, extra_points[1]])
-    R = np.concatenate([poses.R, extra_points[2]])
-    row = np.concatenate([poses.row, extra_points[3]])
-    to_port = np.asarray(ap.port_position) - r
-    rho = np.linalg.norm(to_port, axis=1)
-    near = rho <= ap.plume["range_m"]
-    skipped = int((near & (rho < TINY_RANGE_M)).sum())
-    sel = near & (rho >= TINY_RANGE_M)
-    u = np.asarray(controls)[row[sel], 0:3]
-    firing = np.abs(u) > FIRING_FRACTION * np.asarray(max_thrust)
-    unit = to_port[sel] / rho[sel][:, None]
-    margins, where, axes = [], [], []
-    for k in range(3):
-        f = firing[:, k]
-        if not np.any(f):
-            continue
-        exhaust = -np.sign(u[f, k])[:, None] * R[sel][f][:, :, k]   # R times -/+ e_k
-        margins.append(_angle_deg(exhaust, unit[f]) - ap.plume["half_angle_deg"])
-        where.append(np.nonzero(sel)[0][f])
-        axes.append(np.full(int(f.sum()), k))
-    m = np.concatenate(margins) if margins else np.zeros(0)
-    w = np.concatenate(where) if where else np.zeros(0, dtype=int)
-    ax = np.concatenate(axes) if axes else np.zeros(0, dtype=int)
-    res = _worst(m, t[w], row[w], "deg", tol_deg, {"skipped_at_port": skipped})
+def plume_rule(ap, poses, controls, max_thrust, tol_deg, trajectory=None, row_ends=None):
+    """row_ends: Poses of each row's end state carrying that row's number (its control acts
+    up to t_(i+1)); evaluated as they are."""
+    controls = np.asarray(controls, dtype=float)
+    threshold = FIRING_FRACTION * np.asarray(max_thrust, dtype=float)
+    half, rng = ap.plume["half_angle_deg"], ap.plume["range_m"]
+
+    def evaluate(p):
+        to_port = np.asarray(ap.port_position) - p.r
+        rho = np.linalg.norm(to_port, axis=1)
+        near = (rho <= rng) & (rho >= TINY_RANGE_M)
+        unit = to_port / np.where(rho > 0.0, rho, 1.0)[:, None]
+        u = controls[p.row, 0:3]
+        per_axis = np.full((len(p), 3), np.inf)
+        for k in range(3):
+            firing = near & (np.abs(u[:, k]) > threshold[k])
+            exhaust = -np.sign(u[:, k])[:, None] * p.R[:, :, k]    # R times -/+ e_k
+            per_axis[:, k] = np.where(firing, _angle_deg(exhaust, unit) - half, np.inf)
+        axis = np.argmin(per_axis, axis=1)
+        margin = per_axis[np.arange(len(p)), axis]
+        return {"margin": margin, "angle_deg": margin + half,
+                "thruster_axis": np.array(list("xyz"))[axis], "range_m": rho}
+
+    res = _rule(evaluate, poses, trajectory, "deg", tol_deg, extra_poses=row_ends)
+    rho = np.linalg.norm(np.asarray(ap.port_position) - poses.r, axis=1)
+    skipped = int((rho < TINY_RANGE_M).sum())
+    res["skipped_at_port"] = skipped
     if skipped:
         res["note_port"] = ("%d evaluated pose(s) within 1e-9 m of the port have no direction "
                             "to the port and were skipped" % skipped)
-    if len(m):
-        k = int(np.argmin(m))
-        res["thruster_axis"] = "xyz"[int(ax[k])]
-        res["angle_deg"] = float(m[k] + ap.plume["half_angle_deg"])
     return res
 
 

@@ -105,8 +105,9 @@ class _Verification:
             self._check_goal()
         else:
             self._skip("goal", "--no-goal")
+        self.trajectory = sampling.Trajectory(self.replay)
         self.poses = sampling.dense_poses(self.replay, self.sc.spacecraft.half_diagonal,
-                                          self.opt["pose_step_m"])
+                                          self.opt["pose_step_m"], self.trajectory)
         ap = self.sc.approach
         self.in_corridor = appr.corridor_mask(ap, self.poses.r)
         self._check_obstacles()
@@ -296,46 +297,50 @@ class _Verification:
     # ------------------------------------------------------------------ approach
 
     def _check_approach(self, ap):
-        o, poses = self.opt, self.poses
+        o, poses, traj = self.opt, self.poses, self.trajectory
         if ap.cone is not None:
-            res = appr.cone_rule(ap, poses, o["angle_tol_deg"])
+            res = appr.cone_rule(ap, poses, o["angle_tol_deg"], traj)
             self._record("approach.cone", res, "outside the cone: angle %s deg > half angle "
-                         "%g deg within %g m of the port%s" % (
+                         "%g deg at %s m from the port%s" % (
                              _fmt(res.get("angle_deg")), ap.cone["half_angle_deg"],
-                             ap.cone["range_m"], self._where(res["row"], res["t_s"])))
+                             _fmt(res.get("range_m")), self._where(res["row"], res["t_s"])))
         if ap.closing_speed is not None:
-            res = appr.closing_speed_rule(ap, poses, o["speed_tol_mps"])
-            if res.get("note_port"):
-                self.report["notes"].append("approach.closing_speed: " + res["note_port"])
+            res = appr.closing_speed_rule(ap, poses, o["speed_tol_mps"], traj)
+            self._note("approach.closing_speed", res)
             self._record("approach.closing_speed", res, "closing at %s m/s, limit %s m/s at "
                          "range %s m%s" % (_fmt(res.get("closing_speed_mps")),
                                            _fmt(res.get("limit_mps")),
                                            _fmt(res.get("range_m")),
                                            self._where(res["row"], res["t_s"])))
         if ap.keep_out is not None:
-            res = appr.keep_out_rule(ap, poses, self.in_corridor, o["distance_tol_m"])
-            self._record("approach.keep_out_sphere", res, "%s m inside the keep-out sphere "
-                         "outside the corridor%s" % (_fmt(-(res["margin"] or 0.0)),
-                                                     self._where(res["row"], res["t_s"])))
+            res = appr.keep_out_rule(ap, poses, o["distance_tol_m"], traj)
+            self._record("approach.keep_out_sphere", res, "%s m from the keep-out centre "
+                         "(radius %g m) outside the corridor%s" % (
+                             _fmt(res.get("distance_m")), ap.keep_out["radius_m"],
+                             self._where(res["row"], res["t_s"])))
         if ap.plume is not None:
             res = appr.plume_rule(ap, poses, self.rows[:, 14:20],
-                                  self.sc.spacecraft.max_thrust, self._row_end_points(),
-                                  o["angle_tol_deg"])
-            self._record("approach.plume", res, "thruster exhausting along %s axis at %s deg "
-                         "from the port direction (limit %g deg)%s" % (
+                                  self.sc.spacecraft.max_thrust, o["angle_tol_deg"], traj,
+                                  self._row_end_poses())
+            self._note("approach.plume", res)
+            self._record("approach.plume", res, "thruster on the %s axis exhausts %s deg from "
+                         "the direction to the port (limit %g deg) at %s m%s" % (
                              res.get("thruster_axis"), _fmt(res.get("angle_deg")),
-                             ap.plume["half_angle_deg"], self._where(res["row"], res["t_s"])))
-            if res.get("note_port"):
-                self.report["notes"].append("approach.plume: " + res["note_port"])
+                             ap.plume["half_angle_deg"], _fmt(res.get("range_m")),
+                             self._where(res["row"], res["t_s"])))
         if ap.passive_safety is not None:
             self._check_passive_safety(ap)
 
-    def _row_end_points(self):
-        """Each row's end state (t_(i+1)) paired with row i's control, for the plume rule."""
+    def _note(self, name, res):
+        if res.get("note_port"):
+            self.report["notes"].append("%s: %s" % (name, res["note_port"]))
+
+    def _row_end_poses(self):
+        """Each row's end state (t_(i+1)) labelled with row i, whose control acts up to it."""
         ends = self.replay.row_index[1:]
         st = self.replay.states[ends]
-        return (self.replay.times[ends], st[:, 0:3], rot.to_matrix_np(st[:, 6:10]),
-                np.arange(len(ends)))
+        return sampling.Poses(self.replay.times[ends], st[:, 0:3], st[:, 3:6], st[:, 6:10],
+                              np.arange(len(ends)))
 
     def _check_passive_safety(self, ap):
         rows = self.rows

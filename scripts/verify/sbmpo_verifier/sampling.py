@@ -22,10 +22,12 @@ from . import rotations as rot
 
 
 class Poses:
-    """t (P,), r (P, 3), v (P, 3), q (P, 4), R (P, 3, 3), row (P,) of the dense poses."""
+    """t (P,), r (P, 3), v (P, 3), q (P, 4), R (P, 3, 3), row (P,) of the dense poses, and u
+    (P,) their trajectory parameter (sub-step interval j plus fraction s)."""
 
-    def __init__(self, t, r, v, q, row):
+    def __init__(self, t, r, v, q, row, u=None):
         self.t, self.r, self.v, self.q, self.row = t, r, v, q, row
+        self.u = np.arange(len(t), dtype=float) if u is None else u
         self.R = rot.to_matrix_np(q)
 
     def __len__(self):
@@ -33,35 +35,55 @@ class Poses:
 
     def subset(self, index):
         return Poses(self.t[index], self.r[index], self.v[index], self.q[index],
-                     self.row[index])
+                     self.row[index], self.u[index])
 
 
-def dense_poses(replay, half_diagonal, max_step_m=0.02):
-    st, tt = replay.states, replay.times
-    p0, p1 = st[:-1, 0:3], st[1:, 0:3]
-    v0, v1 = st[:-1, 3:6], st[1:, 3:6]
-    q0, q1 = st[:-1, 6:10], st[1:, 6:10]
-    h = (tt[1:] - tt[:-1])[:, None]
-    b = np.stack([p0, p0 + v0 * h / 3.0, p1 - v1 * h / 3.0, p1], axis=1)
+class Trajectory:
+    """The replay as a continuous curve: at(u) for u in [0, M - 1] (M sub-step states);
+    u = j + s is the fraction s of the way through sub-step interval j."""
+
+    def __init__(self, replay):
+        st, tt = replay.states, replay.times
+        self.p0, self.p1 = st[:-1, 0:3], st[1:, 0:3]
+        self.v0, self.v1 = st[:-1, 3:6], st[1:, 3:6]
+        self.q0, self.q1 = st[:-1, 6:10], st[1:, 6:10]
+        self.t0 = tt[:-1]
+        self.h = tt[1:] - tt[:-1]
+        self.row_of = replay.row_of
+        self.intervals = len(self.h)
+
+    def at(self, u):
+        u = np.asarray(u, dtype=float)
+        j = np.clip(np.floor(u).astype(int), 0, self.intervals - 1)
+        return self.interpolate(j, np.clip(u - j, 0.0, 1.0))
+
+    def interpolate(self, j, s):
+        s2, s3 = s * s, s * s * s
+        hj = self.h[j][:, None]
+        h00, h10, h01, h11 = 2 * s3 - 3 * s2 + 1, s3 - 2 * s2 + s, -2 * s3 + 3 * s2, s3 - s2
+        r = (h00[:, None] * self.p0[j] + (h10[:, None] * hj) * self.v0[j]
+             + h01[:, None] * self.p1[j] + (h11[:, None] * hj) * self.v1[j])
+        d00, d10, d01, d11 = 6 * s2 - 6 * s, 3 * s2 - 4 * s + 1, -6 * s2 + 6 * s, 3 * s2 - 2 * s
+        v = (d00[:, None] * self.p0[j] / hj + d10[:, None] * self.v0[j]
+             + d01[:, None] * self.p1[j] / hj + d11[:, None] * self.v1[j])
+        q = rot.slerp_np(self.q0[j], self.q1[j], s)
+        q /= np.linalg.norm(q, axis=1)[:, None]
+        t = self.t0[j] + s * self.h[j]
+        row = np.where(s < 1.0, self.row_of[j], self.row_of[j + 1])
+        return Poses(t, r, v, q, row, j + s)
+
+
+def dense_poses(replay, half_diagonal, max_step_m=0.02, trajectory=None):
+    """The dense poses of the module doc (trajectory: a Trajectory of replay, or None)."""
+    traj = trajectory or Trajectory(replay)
+    b = np.stack([traj.p0, traj.p0 + traj.v0 * traj.h[:, None] / 3.0,
+                  traj.p1 - traj.v1 * traj.h[:, None] / 3.0, traj.p1], axis=1)
     speed = 3.0 * np.linalg.norm(np.diff(b, axis=1), axis=2).max(axis=1)
-    theta = rot.angle_between_np(q0, q1)
+    theta = rot.angle_between_np(traj.q0, traj.q1)
     m = np.maximum(1, np.ceil((speed + theta * half_diagonal) / max_step_m)).astype(int)
     j = np.repeat(np.arange(len(m)), m)
     start = np.cumsum(m) - m
     s = (np.arange(len(j)) - start[j]) / m[j]
-    # the final state closes the trajectory
-    j = np.append(j, len(m) - 1)
+    j = np.append(j, len(m) - 1)          # the final state closes the trajectory
     s = np.append(s, 1.0)
-    s2, s3 = s * s, s * s * s
-    hj = h[j]
-    h00, h10, h01, h11 = 2 * s3 - 3 * s2 + 1, s3 - 2 * s2 + s, -2 * s3 + 3 * s2, s3 - s2
-    r = (h00[:, None] * p0[j] + (h10[:, None] * hj) * v0[j]
-         + h01[:, None] * p1[j] + (h11[:, None] * hj) * v1[j])
-    d00, d10, d01, d11 = 6 * s2 - 6 * s, 3 * s2 - 4 * s + 1, -6 * s2 + 6 * s, 3 * s2 - 2 * s
-    v = (d00[:, None] * p0[j] / hj + d10[:, None] * v0[j]
-         + d01[:, None] * p1[j] / hj + d11[:, None] * v1[j])
-    q = rot.slerp_np(q0[j], q1[j], s)
-    q /= np.linalg.norm(q, axis=1)[:, None]
-    t = tt[j] + s * hj[:, 0]
-    row = np.where(s < 1.0, replay.row_of[j], replay.row_of[j + 1])
-    return Poses(t, r, v, q, row)
+    return traj.interpolate(j, s)

@@ -126,6 +126,16 @@ class TestKeepOut(unittest.TestCase, Checks):
         self.assertAlmostEqual(c["t_s"], 100.0, places=9)
         self.assertEqual(c["row"], 10)
 
+    def test_worst_point_between_poses_is_found(self):
+        # coarse poses (1 m apart) and a closest approach between them: the sampled minimum
+        # alone would be ~6 mm too large; the refinement on the curve recovers it
+        for d, passed in ((20.0, True), (19.998, False)):
+            rows = h.coast_rows([-51.65, d, 0.0], [0.5, 0.0, 0.0], 200.0, rows=21)
+            rep = run(rows, self.SPHERE, pose_step_m=1.0)
+            c = self.assert_rule(rep, "approach.keep_out_sphere", passed)
+            self.assertAlmostEqual(c["margin"], d - 20.0, delta=1e-8)
+            self.assertAlmostEqual(c["t_s"], 103.3, delta=1e-4)
+
     def test_corridor_is_exempt(self):
         rows = h.coast_rows([0.0, -50.0, 0.0], [0.0, 0.2, 0.0], 200.0, rows=21)   # to y=-10
         ap = dict(self.SPHERE, port={"position": [0.0, -5.0, 0.0], "axis": [0.0, -1.0, 0.0]},
@@ -201,8 +211,7 @@ class TestPlume(unittest.TestCase, Checks):
         q = np.tile([1.0, 0.0, 0.0, 0.0], (2, 1))
         poses = sampling.Poses(np.array([0.0, 1.0]), r, np.zeros_like(r), q, np.array([0, 0]))
         ctrl = np.array([[0.0, 0.1, 0.0, 0.0, 0.0, 0.0]])
-        empty = (np.zeros(0), np.zeros((0, 3)), np.zeros((0, 3, 3)), np.zeros(0, dtype=int))
-        res = appr.plume_rule(ap, poses, ctrl, (1.0, 1.0, 1.0), empty, 1e-3)
+        res = appr.plume_rule(ap, poses, ctrl, (1.0, 1.0, 1.0), 1e-3)
         self.assertEqual(res["skipped_at_port"], 1)
         self.assertIn("skipped", res["note_port"])
         self.assertEqual(res["evaluated"], 1)
