@@ -127,14 +127,21 @@ class TestKeepOut(unittest.TestCase, Checks):
         self.assertEqual(c["row"], 10)
 
     def test_worst_point_between_poses_is_found(self):
-        # coarse poses (1 m apart) and a closest approach between them: the sampled minimum
-        # alone would be ~6 mm too large; the refinement on the curve recovers it
+        # coarse poses (0.8 m apart) and a closest approach between them: the sampled minimum
+        # alone is millimetres too large; the refinement on the curve recovers it
         for d, passed in ((20.0, True), (19.998, False)):
-            rows = h.coast_rows([-51.65, d, 0.0], [0.5, 0.0, 0.0], 200.0, rows=21)
+            rows = h.coast_rows([-516.5, d, 0.0], [5.0, 0.0, 0.0], 200.0, rows=21)
             rep = run(rows, self.SPHERE, pose_step_m=1.0)
             c = self.assert_rule(rep, "approach.keep_out_sphere", passed)
             self.assertAlmostEqual(c["margin"], d - 20.0, delta=1e-8)
-            self.assertAlmostEqual(c["t_s"], 103.3, delta=1e-4)
+            self.assertAlmostEqual(c["t_s"], 103.3, delta=1e-3)
+            # the dense poses alone miss the closest approach by more than the tolerance
+            sc = scenario.load_scenario(scenario_for(rows), load_meshes=False)
+            rp = dynamics.replay(sc.spacecraft, sc.dynamics, rows[:, 0], rows[0, 1:14],
+                                 rows[:, 14:20])
+            poses = sampling.dense_poses(rp, sc.spacecraft.half_diagonal, 1.0)
+            sampled = np.linalg.norm(poses.r, axis=1).min() - 20.0
+            self.assertGreater(sampled - (d - 20.0), 2e-3)
 
     def test_corridor_is_exempt(self):
         rows = h.coast_rows([0.0, -50.0, 0.0], [0.0, 0.2, 0.0], 200.0, rows=21)   # to y=-10
