@@ -26,6 +26,7 @@ import numpy as np
 
 from . import geometry as geo
 from . import meshes
+from . import rotations as rot
 
 GROUP = 32
 EARLY_EXACT = 8
@@ -56,7 +57,12 @@ def min_clearance(poses, spacecraft, obstacle, index=None):
 
 
 def branch_and_bound(lower, exact):
-    """min over k of exact(k), given lower[k] <= exact(k); returns (value, k, evaluations)."""
+    """min over k of exact(k), given lower[k] <= exact(k); returns (value, k, evaluations).
+
+    A NaN (from absurd input magnitudes) is never hidden: a NaN bound is explored first and a
+    NaN exact value is returned as the minimum, which fails the check.
+    """
+    lower = np.where(np.isnan(lower), -np.inf, lower)
     order = np.argsort(lower, kind="stable")
     best, best_k, count = math.inf, None, 0
     for k in order:
@@ -64,9 +70,11 @@ def branch_and_bound(lower, exact):
             break
         value = exact(int(k))
         count += 1
+        if math.isnan(value):
+            return value, int(k), count
         if value < best:
             best, best_k = value, int(k)
-    return best, best_k, count
+    return best, (int(order[0]) if best_k is None else best_k), count
 
 
 def _chaser(poses, spacecraft, p):
@@ -77,7 +85,6 @@ def _chaser(poses, spacecraft, p):
 
 
 def _matrix(q):
-    from . import rotations as rot
     return np.asarray(rot.to_matrix(q))
 
 
@@ -256,7 +263,8 @@ def _mesh_outside(poses, spacecraft, idx, mesh, hd, chunk=4000000, tier=4096):
 
     # E. branch and bound in tiers: plane bound, then (per block, lazily) the vectorised
     # separating-axis bound, then the exact clearance
-    best, best_k, count = math.inf, None, 0
+    lower = np.where(np.isnan(lower), -np.inf, lower)
+    best, best_k, count = math.inf, 0, 0
     for s in range(0, len(lower), tier):
         if lower[s] >= best:
             break
@@ -271,7 +279,11 @@ def _mesh_outside(poses, spacecraft, idx, mesh, hd, chunk=4000000, tier=4096):
                 break
             value = exact(int(block[j]))
             count += 1
-            if value < best:
+            if value < best or math.isnan(value):
                 best, best_k = value, int(block[j])
+                if math.isnan(value):
+                    break
+        if math.isnan(best):
+            break
     return best, int(idx[pair_p[best_k]]), int(pair_t[best_k]), {
         "exact_evaluations": count, "candidate_pairs": int(len(lower))}

@@ -51,6 +51,8 @@ DEFAULTS = {
     "obstacle_slack_m": 0.02,
 }
 START_TOL = 1e-9
+MAX_SUBSTEPS = 5_000_000       # a day-long plan at 4 sub-steps per second is 345 600
+MAX_POSES = 5_000_000          # 100 km of path at 2 cm
 CONTROL_SLACK = 1e-9
 APPLIED_CONTROL_SLACK = 0.10
 
@@ -94,20 +96,35 @@ class _Verification:
         self._record("format", fmt, "; ".join(fmt["problems"]))
         later = ["start", "controls", "replay", "goal", "obstacles"]
         if not fmt["pass"]:
-            for name in later:
+            for name in later + self._approach_checks():
                 self._skip(name, "the format check failed")
             return self._finish()
         self._check_start()
         self._check_controls()
         self._replay()
+        sane = np.all(np.isfinite(self.replay.states) & (np.abs(self.replay.states) < 1e12),
+                      axis=1)
+        if not np.all(sane):
+            bad = int(np.nonzero(~sane)[0][0])
+            row = int(self.replay.row_of[bad])
+            self._record("replay", {"pass": False, "margin": None, "row": row,
+                                    "t_s": float(self.replay.times[bad])},
+                         "the replay diverged (a state beyond +-1e12 or not finite)%s" % self._where(row))
+            for name in ["goal", "obstacles"] + self._approach_checks():
+                self._skip(name, "the replay diverged")
+            return self._finish()
         self._check_replay()
         if self.opt["check_goal"]:
             self._check_goal()
         else:
             self._skip("goal", "--no-goal")
         self.trajectory = sampling.Trajectory(self.replay)
-        self.poses = sampling.dense_poses(self.replay, self.sc.spacecraft.half_diagonal,
-                                          self.opt["pose_step_m"], self.trajectory)
+        try:
+            self.poses = sampling.dense_poses(self.replay, self.sc.spacecraft.half_diagonal,
+                                              self.opt["pose_step_m"], self.trajectory,
+                                              MAX_POSES)
+        except InputError as e:
+            raise InputError("%s: %s" % (self.report["plan"], e))
         ap = self.sc.approach
         self.in_corridor = appr.corridor_mask(ap, self.poses.r)
         self._check_obstacles()
@@ -115,6 +132,15 @@ class _Verification:
             self._check_approach(ap)
         self._summary()
         return self._finish()
+
+    def _approach_checks(self):
+        ap = self.sc.approach
+        if ap is None:
+            return []
+        blocks = [("cone", "approach.cone"), ("closing_speed", "approach.closing_speed"),
+                  ("keep_out", "approach.keep_out_sphere"), ("plume", "approach.plume"),
+                  ("passive_safety", "approach.passive_safety")]
+        return [name for attr, name in blocks if getattr(ap, attr) is not None]
 
     def _finish(self):
         checks = self.report["checks"]
@@ -179,6 +205,13 @@ class _Verification:
     # ------------------------------------------------------------------ replay
 
     def _replay(self):
+        dt = np.diff(self.rows[:, 0])
+        total = sum(dyn.substeps(x, self.opt["substeps_per_second"]) for x in dt)
+        if total > MAX_SUBSTEPS:
+            raise InputError("%s: the plan needs %d RK4 sub-steps at %g per second (more than "
+                             "%d): too long to replay" % (self.report["plan"], total,
+                                                          self.opt["substeps_per_second"],
+                                                          MAX_SUBSTEPS))
         self.replay = dyn.replay(self.sc.spacecraft, self.sc.dynamics, self.rows[:, 0],
                                  self.rows[0, 1:14], self.rows[:, 14:20],
                                  self.opt["substeps_per_second"])

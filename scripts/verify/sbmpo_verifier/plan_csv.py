@@ -7,7 +7,7 @@ control (thrust N, torque N m, body axes) held over [t_i, t_(i+1)).
 Structural problems (unreadable file, wrong header, wrong number of fields, a field that is not
 a finite number, no data row) raise InputError: the plan cannot be checked at all. Semantic
 problems (t_0 != 0, t not strictly increasing, a quaternion whose norm is off by more than
-1e-6) are failures of the ``format`` check (check_format).
+1e-6, a number beyond +-1e12) are failures of the ``format`` check (check_format).
 """
 import math
 
@@ -18,6 +18,7 @@ from .errors import InputError
 HEADER = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,ux,uy,uz,taux,tauy,tauz"
 COLUMNS = HEADER.split(",")
 QUATERNION_TOL = 1e-6
+MAX_MAGNITUDE = 1e12            # m, m/s, s, N...: anything larger is not a plan
 
 
 def read_plan(source, where=None):
@@ -95,6 +96,12 @@ def check_format(rows):
         i = int(bad[0])
         problems.append("t is not strictly increasing at row %d (t=%.17g after %.17g)"
                         % (i + 1, t[i + 1], t[i]))
+    big = np.argwhere(np.abs(rows) > MAX_MAGNITUDE)
+    if len(big):
+        i, j = big[0]
+        problems.append("%s at row %d is %.6g, beyond the +-%g this checker accepts"
+                        % (COLUMNS[j], i, rows[i, j], MAX_MAGNITUDE))
+        return {"pass": False, "problems": problems, "rows": int(len(rows)), "margin": None}
     qn = np.linalg.norm(rows[:, 7:11], axis=1)
     err = np.abs(qn - 1.0)
     k = int(np.argmax(err))

@@ -19,6 +19,7 @@ The Hermite cubic differs from the integrated path by O(h^4) (h <= 0.25 s by def
 import numpy as np
 
 from . import rotations as rot
+from .errors import InputError
 
 
 class Poses:
@@ -73,14 +74,21 @@ class Trajectory:
         return Poses(t, r, v, q, row, j + s)
 
 
-def dense_poses(replay, half_diagonal, max_step_m=0.02, trajectory=None):
-    """The dense poses of the module doc (trajectory: a Trajectory of replay, or None)."""
+def dense_poses(replay, half_diagonal, max_step_m=0.02, trajectory=None, max_poses=None):
+    """The dense poses of the module doc (trajectory: a Trajectory of replay, or None).
+
+    Raises InputError if more than max_poses would be needed (an absurdly long or fast plan).
+    """
     traj = trajectory or Trajectory(replay)
     b = np.stack([traj.p0, traj.p0 + traj.v0 * traj.h[:, None] / 3.0,
                   traj.p1 - traj.v1 * traj.h[:, None] / 3.0, traj.p1], axis=1)
     speed = 3.0 * np.linalg.norm(np.diff(b, axis=1), axis=2).max(axis=1)
     theta = rot.angle_between_np(traj.q0, traj.q1)
-    m = np.maximum(1, np.ceil((speed + theta * half_diagonal) / max_step_m)).astype(int)
+    m = np.maximum(1.0, np.ceil((speed + theta * half_diagonal) / max_step_m))
+    if max_poses is not None and not m.sum() <= max_poses:
+        raise InputError("the replayed trajectory needs %.3g poses %g m apart (more than %d): "
+                         "too long or too fast to check" % (m.sum(), max_step_m, max_poses))
+    m = m.astype(int)
     j = np.repeat(np.arange(len(m)), m)
     start = np.cumsum(m) - m
     s = (np.arange(len(j)) - start[j]) / m[j]

@@ -30,7 +30,8 @@ km^3/s^2, Re = 6378.137 km; ``gravity_gradient`` (false).
 needs the keep-out sphere.
 
 Numbers may be written as YAML numbers or as strings that parse as numbers (PyYAML reads
-``1e-3`` as a string); booleans are never numbers. Invalid input raises ``InputError`` with
+``1e-3`` as a string); booleans are never numbers; every number must be finite and within
++-1e12. Invalid input raises ``InputError`` with
 one line ``FILE: KEY.PATH: MESSAGE``.
 """
 import math
@@ -43,6 +44,7 @@ from . import rotations as rot
 
 MU_EARTH_KM3_S2 = 398600.4418
 R_EARTH_KM = 6378.137
+MAX_MAGNITUDE = 1e12            # no scenario number is larger: beyond it the numerics overflow
 
 
 class Spacecraft:
@@ -214,6 +216,8 @@ class _Reader:
             self.fail(key, "expected a number, got %s" % _show(node))
         if not math.isfinite(value):
             self.fail(key, "must be finite, got %s" % _show(node))
+        if abs(value) > MAX_MAGNITUDE:
+            self.fail(key, "out of range (beyond +-%g), got %s" % (MAX_MAGNITUDE, _show(node)))
         if positive and not value > 0.0:
             self.fail(key, "must be positive, got %s" % _show(node))
         if nonneg and value < 0.0:
