@@ -163,15 +163,21 @@ def _closest_triangle(a, b, c):
         return [b], b
     vc = d1 * d4 - d3 * d2
     if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
+        if d1 - d3 <= 0.0:                  # a == b: a repeated support point
+            return [a], a
         return [a, b], _add(a, _scale(ab, d1 / (d1 - d3)))
     d5, d6 = -_dot(ab, c), -_dot(ac, c)
     if d6 >= 0.0 and d5 <= d6:
         return [c], c
     vb = d5 * d2 - d1 * d6
     if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
+        if d2 - d6 <= 0.0:
+            return [a], a
         return [a, c], _add(a, _scale(ac, d2 / (d2 - d6)))
     va = d3 * d6 - d5 * d4
     if va <= 0.0 and d4 - d3 >= 0.0 and d5 - d6 >= 0.0:
+        if (d4 - d3) + (d5 - d6) <= 0.0:
+            return [b], b
         w = (d4 - d3) / ((d4 - d3) + (d5 - d6))
         return [b, c], _add(b, _scale(_sub(c, b), w))
     den = va + vb + vc
