@@ -19,6 +19,14 @@ Checks, in order (a check that cannot run because an earlier one failed is repor
               obstacle: the raw minimum clearance and the minimum of clearance - required.
   approach.*  cone, closing_speed, keep_out_sphere, plume, passive_safety (approach.py)
 
+If the replay diverges (a state not finite or beyond +-1e12), replay fails and the goal,
+obstacle and approach checks are skipped.
+
+Tolerances: the start (1e-9), control (1e-9 relative) and replay (1e-3 m, 1e-4 m/s)
+tolerances, and the approach tolerances (approach.py: 1e-3 deg, 1e-5 m/s, 1e-3 m), exist only
+for floating-point and integrator differences between the planner and this verifier; the
+0.02 m obstacle slack is the dense pose spacing. None of them is a design margin.
+
 Margins: >= 0 means satisfied. For the single-quantity geometric rules the margin is in the
 quantity's unit (m, m/s, deg). For checks made of several quantities against limits
 (start, controls, replay, goal) the margin is 1 - max(value / limit) over the quantities

@@ -15,6 +15,10 @@ where b_k are the Bezier control points of the Hermite cubic (3 max |b_(k+1) - b
 |dr/ds|) and theta is the rotation angle q0 -> q1 (a point at distance <= half_diagonal from the
 centre moves at most half_diagonal * theta / m per step). Every sub-step state is itself a pose.
 The Hermite cubic differs from the integrated path by O(h^4) (h <= 0.25 s by default).
+
+Trajectory.at(u) gives the same curve at any parameter u = j + s (interval j, fraction s); the
+approach rules use it to refine their worst value between dense poses. A dense pose's row is
+the row whose control acts there (the row of sub-step state j; the final pose: the last row).
 """
 import numpy as np
 
