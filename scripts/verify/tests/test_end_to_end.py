@@ -177,6 +177,33 @@ class TestTampered(unittest.TestCase):
         self.assertAlmostEqual(rep["checks"]["controls"]["worst_ratio"], 1.05)
 
 
+class TestHCWPlan(unittest.TestCase):
+    def test_forced_plan_under_hcw_with_gravity_gradient(self):
+        d = h.base_scenario(start_r=(-60.0, 40.0, 10.0), start_v=(0.02, -0.01, 0.0),
+                            dynamics={"model": "hcw", "orbit_altitude_km": 400,
+                                      "gravity_gradient": True},
+                            spacecraft={"inertia": [10.0, 16.0, 22.0]},
+                            obstacles=[{"sphere": {"center": [-30.0, 20.0, 5.0],
+                                                   "radius": 3.0}}])
+        d["start"]["attitude_euler_deg"] = [20.0, -10.0, 5.0]
+        rng = np.random.default_rng(41)
+        times = np.concatenate([[0.0], np.cumsum(rng.uniform(3.0, 8.0, 30))])
+        ctrl = np.hstack([rng.uniform(-1, 1, (31, 3)), rng.uniform(-0.05, 0.05, (31, 3))])
+        rows = h.plan_rows(d, times, ctrl)
+        rep = verify(d, rows, check_goal=False)
+        self.assertTrue(rep["verified"], rep["failures"])
+        self.assertLess(rep["replay_deviation"]["position_m"], 1e-7)
+        self.assertLess(rep["replay_deviation"]["attitude_rad"], 1e-9)
+        # the same controls in free space are a different trajectory
+        d_free = dict(d, dynamics={"model": "free_space"})
+        rep = verify(d_free, rows, check_goal=False)
+        self.assertIn("replay", rep["failed_checks"])
+        # and without the gravity-gradient torque the attitude differs
+        d_nogg = dict(d, dynamics={"model": "hcw", "orbit_altitude_km": 400})
+        rep = verify(d_nogg, rows, check_goal=False)
+        self.assertGreater(rep["replay_deviation"]["attitude_rad"], 1e-7)
+
+
 class TestTargetObstacles(unittest.TestCase):
     """A target-body obstacle may be approached closer than clearance_m inside the corridor."""
 
