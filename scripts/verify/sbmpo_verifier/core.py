@@ -117,7 +117,8 @@ class _Verification:
             row = int(self.replay.row_of[bad])
             self._record("replay", {"pass": False, "margin": None, "row": row,
                                     "t_s": float(self.replay.times[bad])},
-                         "the replay diverged (a state beyond +-1e12 or not finite)%s" % self._where(row))
+                         "the replay diverged (a state beyond +-1e12 or not finite)%s"
+                         % self._where(row))
             for name in ["goal", "obstacles"] + self._approach_checks():
                 self._skip(name, "the replay diverged")
             return self._finish()

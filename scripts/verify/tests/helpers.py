@@ -14,7 +14,6 @@ if VERIFY_DIR not in sys.path:
     sys.path.insert(0, VERIFY_DIR)
 
 from sbmpo_verifier import dynamics, scenario  # noqa: E402
-from sbmpo_verifier import rotations as rot  # noqa: E402
 
 
 def base_scenario(start_r=(0.0, 0.0, 0.0), start_v=(0.0, 0.0, 0.0), goal_r=(0.0, 0.0, 0.0),

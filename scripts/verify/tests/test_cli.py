@@ -9,7 +9,6 @@ import sys
 import tempfile
 import unittest
 
-import numpy as np
 
 from tests import helpers as h
 from sbmpo_verifier import plan_csv
