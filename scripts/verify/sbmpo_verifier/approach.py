@@ -252,23 +252,33 @@ def cw_distance(n, r0, v0, center, t):
     return np.linalg.norm(r - center, axis=-1)
 
 
-def _cw_min_distance(n, r0, v0, center, horizon, step=1.0):
+def _cw_min_distance(n, r0, v0, center, horizon, step=1.0, chunk=256):
+    """Per initial state: the smallest distance to center over [0, horizon] and its time.
+
+    Sampled every ``step`` s (all the states of a chunk at once), then golden-section refined
+    in [t_k - step, t_k + step] around every sampled local minimum (all brackets at once).
+    """
     grid = np.linspace(0.0, horizon, int(math.ceil(horizon / step)) + 1)
     dmin = np.empty(len(r0))
     tmin = np.empty(len(r0))
-    for i in range(len(r0)):
-        d = cw_distance(n, r0[i], v0[i], center, grid)
-        left = np.concatenate([[True], d[1:] <= d[:-1]])
-        right = np.concatenate([d[:-1] <= d[1:], [True]])
-        k = np.nonzero(left & right)[0]
+    for s in range(0, len(r0), chunk):
+        a, b = r0[s:s + chunk], v0[s:s + chunk]
+        d = cw_distance(n, a[:, None, :], b[:, None, :], center, grid[None, :])   # (S, G)
+        left = np.concatenate([np.ones((len(a), 1), bool), d[:, 1:] <= d[:, :-1]], axis=1)
+        right = np.concatenate([d[:, :-1] <= d[:, 1:], np.ones((len(a), 1), bool)], axis=1)
+        row, k = np.nonzero(left & right)
         lo = grid[np.maximum(k - 1, 0)]
         hi = grid[np.minimum(k + 1, len(grid) - 1)]
-        tk, dk = _golden(lambda tt: cw_distance(n, r0[i][None, :], v0[i][None, :], center, tt),
-                         lo, hi)
+        tk, dk = _golden(lambda tt: cw_distance(n, a[row], b[row], center, tt), lo, hi)
         cand_t = np.concatenate([tk, grid[k]])
-        cand_d = np.concatenate([dk, d[k]])
-        j = int(np.argmin(cand_d))
-        dmin[i], tmin[i] = cand_d[j], cand_t[j]
+        cand_d = np.concatenate([dk, d[row, k]])
+        cand_row = np.concatenate([row, row])
+        best_d = np.full(len(a), np.inf)
+        np.minimum.at(best_d, cand_row, cand_d)
+        best_t = np.zeros(len(a))
+        hit = cand_d == best_d[cand_row]
+        best_t[cand_row[hit]] = cand_t[hit]
+        dmin[s:s + chunk], tmin[s:s + chunk] = best_d, best_t
     return dmin, tmin
 
 
