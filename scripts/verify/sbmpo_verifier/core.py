@@ -185,8 +185,8 @@ class _Verification:
         comps = {k: {"value": v, "limit": START_TOL} for k, v in errs.items()}
         res = _components(comps)
         worst = res["worst"]
-        self._record("start", res, "row 0 differs from the scenario's start: %s = %.3g > %g"
-                     % (worst, errs[worst], START_TOL))
+        self._record("start", res, "row 0 differs from the scenario's start: %s = %.3g > %g%s"
+                     % (worst, errs[worst], START_TOL, self._where(0)))
 
     # ------------------------------------------------------------------ controls
 
