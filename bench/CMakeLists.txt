@@ -88,3 +88,8 @@ if(ompl_FOUND OR OMPL_FOUND)
 else()
   message(STATUS "sbmpo bench: OMPL not found (Debian: libompl-dev), bench/compare not built")
 endif()
+
+# ---- experiment driver for the sampled search alone (no OMPL) ----------------------------------
+if(SBMPO_HAVE_RENDEZVOUS)
+  sbmpo_bench_exe(search_alone SOURCES search_alone.cpp LIBS sbmpo::fcl)
+endif()

@@ -172,18 +172,19 @@ class SbmpoRendezvous {
   explicit SbmpoRendezvous(const Rendezvous& s) : s_(s) {
     planner_ = std::make_unique<sc::RendezvousPlanner<Env>>();
     ok_ = planner_->configure(s.vehicle, s.goal, environment_for(s), s.settings) ==
-          sbmpo::Status::Solved;
+          sbmpo::Status::Ok;
   }
   bool ok() const noexcept { return ok_; }
   const char* invalid_parameter() const noexcept { return planner_->invalid_parameter(); }
   //! Re-configure with another seed / sample count / budget (allocates).
   bool reconfigure(const sc::RendezvousSettings& st) {
     s_.settings = st;
-    ok_ = planner_->configure(s_.vehicle, s_.goal, environment_for(s_), st) == sbmpo::Status::Solved;
+    ok_ = planner_->configure(s_.vehicle, s_.goal, environment_for(s_), st) == sbmpo::Status::Ok;
     return ok_;
   }
   SbmpoRun plan() {
     const auto& r = planner_->plan(s_.start);
+    last_ = &r;
     SbmpoRun out;
     out.solved = r.solved();
     out.status = sbmpo::to_string(r.status);
@@ -199,10 +200,12 @@ class SbmpoRendezvous {
     return out;
   }
   const Rendezvous& scenario() const noexcept { return s_; }
+  const sc::RendezvousPlanner<Env>::ResultType& last() const noexcept { return *last_; }
 
  private:
   Rendezvous s_;
   std::unique_ptr<sc::RendezvousPlanner<Env>> planner_;
+  const sc::RendezvousPlanner<Env>::ResultType* last_ = nullptr;
   bool ok_ = false;
 };
 

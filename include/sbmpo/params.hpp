@@ -47,6 +47,11 @@ struct Params {
   //! also stops early once no cheaper solution can remain (an exhausted open list, or w = 1 and
   //! the best f reaching the incumbent's cost).
   int improve_iterations = 0;
+  //! After each improvement, start the search over from the root with the lower weight (the
+  //! incumbent prunes it), instead of re-keying the open list and going on: restarting
+  //! weighted A* (Richter, Thayer and Ruml, ICAPS 2010), which finds better solutions sooner on
+  //! large graphs because the cells the greedy first search filled are freed.
+  bool restart_on_improvement = true;
   //! Keep improving until time_budget_s instead of for improve_iterations (the result then
   //! depends on the machine's speed; the default, false, keeps plans a function of the seed).
   bool improve_until_time_budget = false;

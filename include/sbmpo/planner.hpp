@@ -255,6 +255,8 @@ class Planner {
     Status stop = Status::OpenListExhausted;
     bool proven = false;
     std::int64_t improve_deadline = 0;  // iterations at which improvement stops
+    bool restart = false;               // set by found(): start the search over (restarting A*)
+    std::int64_t stored = 0;            // nodes stored before the last restart
 
     const auto found = [&](std::uint32_t node, int segments, double total) noexcept {
       if (incumbent_.node != ImplicitGrid::kNone && !(total < incumbent_.cost)) return false;
@@ -268,6 +270,10 @@ class Planner {
           inc_x_[i] = conn_x_[i];
         }
       }
+      // The incumbent's path goes into the result at once, so that the search may forget its
+      // nodes (restart) and still return it.
+      extract_path(node, segments);
+      r.cost = total;
       const double now = seconds_since(t0);
       if (r.first_solution_time_s < 0.0) {
         r.first_solution_time_s = now;
@@ -279,12 +285,13 @@ class Planner {
         progress_(Progress{r.iterations, static_cast<std::int64_t>(count_), pool_[best].h, now,
                            total},
                   progress_user_);
-      // Anytime schedule: lower the weight and re-key the open list.
+      // Anytime schedule: lower the weight, then re-key the open list or restart the search.
       if (w > w_final) {
         w = w_final + 0.5 * (w - w_final);
         if (w - w_final < 1e-3) w = w_final;
-        rekey(w);
+        if (!p.restart_on_improvement) rekey(w);
       }
+      restart = p.restart_on_improvement;
       return true;
     };
     const auto improving = [&]() noexcept {
@@ -306,6 +313,20 @@ class Planner {
     Control u{};
     while (!proven) {
       const bool have = incumbent_.node != ImplicitGrid::kNone;
+      if (restart && improving()) {
+        // Restarting weighted A* (Richter, Thayer & Ruml, ICAPS 2010): forget the graph and search
+        // again from the root with the lower weight, pruning by the incumbent's cost. The
+        // incumbent's path is already in the result.
+        restart = false;
+        stored += count_;
+        count_ = 0;
+        best = 0;
+        grid_.clear();
+        open_.clear();
+        Node& rt = new_node(start, Control{}, 0.0, 0.0, ImplicitGrid::kNone, 0);
+        grid_.assign(key_for(start), 0, key_of);
+        open_.push({w * rt.h, rt.h, 0});
+      }
       if (have) {
         if (!improving()) {
           stop = Status::Solved;
@@ -359,7 +380,10 @@ class Planner {
       cur.closed = true;
       ++r.iterations;
       if constexpr (kHasConnector) {
-        if (p.connect_every > 0 && (r.iterations - 1) % p.connect_every == 0) try_connect(top.node, found);
+        if (p.connect_every > 0 && (r.iterations - 1) % p.connect_every == 0) {
+          try_connect(top.node, found);
+          if (restart) continue;
+        }
       }
 
       bool full = false;
@@ -431,7 +455,7 @@ class Planner {
         if (p.goal_check_on_generation && goal_.contains(c.x)) {
           found(id, 0, c.g);
           pool_[id].closed = true;  // a goal vertex is not expanded
-          if (!improving()) break;
+          if (!improving() || restart) break;
         }
       }
       if (full) {
@@ -440,12 +464,10 @@ class Planner {
       }
     }
 
-    r.nodes = count_;
+    r.nodes = stored + count_;
     r.optimality_proven = proven;
     if (incumbent_.node != ImplicitGrid::kNone) {
-      r.status = Status::Solved;
-      extract_path(incumbent_.node, incumbent_.segments);
-      r.cost = incumbent_.cost;
+      r.status = Status::Solved;  // its path was extracted when it was found
     } else {
       r.status = stop;
       extract_path(best, 0);
@@ -594,6 +616,7 @@ class Planner {
 
   void extract_path(std::uint32_t last, int segments) noexcept {
     ResultType& r = result_;
+    r.connected_segments = 0;
     const Node& end = pool_[last];
     const std::size_t len = static_cast<std::size_t>(end.depth) + 1;
     const std::size_t extra = static_cast<std::size_t>(segments);

@@ -9,6 +9,8 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "sbmpo/concepts.hpp"
 #include "sbmpo/samplers.hpp"
 #include "sbmpo/spacecraft/attitude.hpp"
@@ -242,7 +244,9 @@ TEST(ScModel, QuaternionStaysUnit) {
   std::mt19937_64 rng(21);
   sc::SpacecraftParams p;
   p.inertia_kgm2 = random_inertia(rng);
-  const sc::SpacecraftModel<> model(p);
+  sc::ModelOptions fast;  // rates up to 1.4 rad/s: beyond the default rate limit
+  fast.max_angular_rate_radps = std::numeric_limits<double>::infinity();
+  const sc::SpacecraftModel<> model(p, sc::NoObstacles{}, fast);
   State x = make_state(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), random_quat(rng),
                        random_vec(rng, -0.8, 0.8));
   std::uniform_real_distribution<double> uu(-1.0, 1.0);
@@ -388,4 +392,48 @@ TEST(ScModel, SingleSubstepAccuracyForTable2Vehicle) {
   // Measured: 2.6e-8 m and 1.2e-8 rad per 1 s step at |w| ~ 0.05 rad/s.
   EXPECT_LT(worst_pos, 1e-7);
   EXPECT_LT(worst_att, 1e-7);
+}
+
+// The rate limit: an edge may not spin the body up beyond max_angular_rate_radps, but an edge
+// that slows a faster body down is valid (a tumbling start can be recovered).
+TEST(ScModel, RateLimitRejectsSpinUpButNotSpinDown) {
+  const sc::SpacecraftParams p;
+  const sc::SpacecraftModel<> model(p);  // default limit 0.2 rad/s
+  State x = make_state(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), sc::quat_identity(),
+                       Eigen::Vector3d(0.199, 0.0, 0.0));
+  Control spin_up = Control::Zero(), spin_down = Control::Zero();
+  spin_up[sc::kTorque] = 0.055;
+  spin_down[sc::kTorque] = -0.055;
+  State next;
+  EXPECT_FALSE(model.propagate(x, spin_up, 5.0, next));
+  EXPECT_TRUE(model.propagate(x, spin_down, 5.0, next));
+  x[sc::kOmega] = 0.5;  // tumbling faster than the limit
+  EXPECT_TRUE(model.propagate(x, spin_down, 5.0, next));
+  EXPECT_LT(next[sc::kOmega], 0.5);
+  EXPECT_FALSE(model.propagate(x, spin_up, 5.0, next));
+}
+
+// Sub-steps follow the body rate: a fast spin is integrated with more RK4 sub-steps, and the
+// result matches a converged integration far better than a single sub-step would.
+TEST(ScModel, SubstepsFollowTheRate) {
+  const sc::SpacecraftParams p;
+  sc::ModelOptions o;
+  o.max_angular_rate_radps = std::numeric_limits<double>::infinity();
+  const sc::SpacecraftModel<> model(p, sc::NoObstacles{}, o);
+  const State slow = make_state(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                sc::quat_identity(), Eigen::Vector3d(0.001, 0.0, 0.0));
+  const State fast = make_state(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                sc::quat_identity(), Eigen::Vector3d(0.25, 0.0, 0.1));
+  EXPECT_EQ(model.substeps_for(slow, 1.0), 1);
+  EXPECT_GE(model.substeps_for(fast, 5.0), 13);  // 0.27 rad/s x 5 s / 0.1 rad
+  Control u = Control::Zero();
+  u[sc::kThrust] = 1.0;
+  u[sc::kThrust + 1] = -1.0;
+  const State adaptive = model.step(fast, u, 5.0);
+  const State converged = model.step(fast, u, 5.0, 512);
+  const State single = model.step(fast, u, 5.0, 1);
+  const double e_adaptive = (adaptive.segment<3>(sc::kPos) - converged.segment<3>(sc::kPos)).norm();
+  const double e_single = (single.segment<3>(sc::kPos) - converged.segment<3>(sc::kPos)).norm();
+  EXPECT_LT(e_adaptive, 1e-7);
+  EXPECT_LT(e_adaptive, 1e-3 * e_single);
 }

@@ -21,8 +21,10 @@
 #include "sbmpo/spacecraft/goal.hpp"
 #include "sbmpo/spacecraft/guidance/connector.hpp"
 #include "sbmpo/spacecraft/guidance/costs.hpp"
+#include "sbmpo/spacecraft/guidance/directional_time.hpp"
 #include "sbmpo/spacecraft/guidance/heuristics.hpp"
 #include "sbmpo/spacecraft/guidance/samplers.hpp"
+#include "sbmpo/spacecraft/guidance/time_regularized.hpp"
 #include "sbmpo/spacecraft/metrics.hpp"
 #include "sbmpo/spacecraft/params.hpp"
 #include "sbmpo/spacecraft/problem.hpp"
@@ -71,6 +73,11 @@ class RendezvousPlanner {
   template <class H, class C>
   using PlannerT = Planner<State, Control, Model, H, GoalRegion, C, RendezvousSampler,
                            RendezvousConnector, GoalDistanceLevels>;
+  using TimeHeuristic = DirectionalMinTimeHeuristic;
+  using DistanceHeuristic = TimeRegularizedHeuristic<MinDistanceHeuristic>;
+  using DistanceCost = TimeRegularizedCost<PathLengthCost>;
+  using FuelHeuristic = TimeRegularizedHeuristic<MinFuelHeuristic>;
+  using FuelCost = TimeRegularizedCost<DeltaVCost>;
 
   //! Build the planner for `settings` (allocates, or reuses what an earlier configure()
   //! reserved). Returns InvalidParameters when the settings, the goal or the spacecraft are
@@ -101,6 +108,7 @@ class RendezvousPlanner {
     so.kind = s.sampler;
     so.corners = s.corner_samples;
     so.guided = s.guided_samples;
+    so.aim_offset = s.aim_offset;
     so.law = s.objective == Objective::MinTime ? GuidanceLaw::PerAxisBangBang
                                                : GuidanceLaw::StraightLine;
     so.max_step_s = s.step_s;
@@ -115,26 +123,21 @@ class RendezvousPlanner {
     co.synchronize_axes = s.synchronize_axes;
     RendezvousConnector conn(craft, goal, co, s.model);
     GoalDistanceLevels levels{goal.position_m, s.grid_coarsening_m, s.max_grid_level};
-    MinTimeOptions mt;
-    mt.assume_aligned = s.heuristic_assume_aligned;
-    MinDistanceOptions md;
-    md.assume_aligned = s.heuristic_assume_aligned;
     Status st = Status::Ok;
     switch (s.objective) {
       case Objective::MinTime:
-        st = setup(time_, std::move(model), MinTimeHeuristic(craft, goal, mt), ElapsedTimeCost{},
+        st = setup(time_, std::move(model), time_heuristic(goal), ElapsedTimeCost{},
                    std::move(sampler), p, std::move(conn), levels);
         active_ = Active::Time;
         break;
       case Objective::MinDistance:
-        st = setup(dist_, std::move(model), MinDistanceHeuristic(craft, goal, md), PathLengthCost{},
+        st = setup(dist_, std::move(model), distance_heuristic(goal), distance_cost(),
                    std::move(sampler), p, std::move(conn), levels);
         active_ = Active::Distance;
         break;
       case Objective::MinFuel:
-        st = setup(fuel_, std::move(model), MinFuelHeuristic(goal),
-                   DeltaVCost(craft.mass_kg, DeltaVCost::Norm::L2), std::move(sampler), p,
-                   std::move(conn), levels);
+        st = setup(fuel_, std::move(model), fuel_heuristic(goal), fuel_cost(), std::move(sampler),
+                   p, std::move(conn), levels);
         active_ = Active::Fuel;
         break;
     }
@@ -168,14 +171,10 @@ class RendezvousPlanner {
   //! A new goal for the next plans (no allocation): a moving port, say.
   void set_goal(const GoalRegion& goal) noexcept {
     goal_ = goal;
-    MinTimeOptions mt;
-    mt.assume_aligned = settings_.heuristic_assume_aligned;
-    MinDistanceOptions md;
-    md.assume_aligned = settings_.heuristic_assume_aligned;
     switch (active_) {  // the heuristics precompute from the goal: build them again (no allocation)
-      case Active::Time: time_->heuristic() = MinTimeHeuristic(craft_, goal, mt); break;
-      case Active::Distance: dist_->heuristic() = MinDistanceHeuristic(craft_, goal, md); break;
-      case Active::Fuel: fuel_->heuristic() = MinFuelHeuristic(goal); break;
+      case Active::Time: time_->heuristic() = time_heuristic(goal); break;
+      case Active::Distance: dist_->heuristic() = distance_heuristic(goal); break;
+      case Active::Fuel: fuel_->heuristic() = fuel_heuristic(goal); break;
       case Active::None: break;
     }
     visit_void([&](auto& pl) {
@@ -240,6 +239,32 @@ class RendezvousPlanner {
  private:
   enum class Active { None, Time, Distance, Fuel };
 
+  //! The minimum-time heuristic: directional translation bound, geodesic attitude bound.
+  TimeHeuristic time_heuristic(const GoalRegion& goal) const noexcept {
+    return TimeHeuristic(craft_, goal, AttitudeBound::Geodesic);
+  }
+  //! The admissible time bound the regularised objectives add (the same heuristic).
+  MinTimeHeuristic time_bound(const GoalRegion& goal) const noexcept {
+    MinTimeOptions o;
+    o.attitude = AttitudeBound::Geodesic;
+    return MinTimeHeuristic(craft_, goal, o);
+  }
+  DistanceHeuristic distance_heuristic(const GoalRegion& goal) const noexcept {
+    MinDistanceOptions md;
+    md.assume_aligned = settings_.heuristic_assume_aligned;
+    return DistanceHeuristic{MinDistanceHeuristic(craft_, goal, md), time_bound(goal),
+                             settings_.distance_time_weight_mps};
+  }
+  DistanceCost distance_cost() const noexcept {
+    return DistanceCost{PathLengthCost{}, settings_.distance_time_weight_mps};
+  }
+  FuelHeuristic fuel_heuristic(const GoalRegion& goal) const noexcept {
+    return FuelHeuristic{MinFuelHeuristic(goal), time_bound(goal), settings_.fuel_time_weight_mps2};
+  }
+  FuelCost fuel_cost() const noexcept {
+    return FuelCost{DeltaVCost(craft_.mass_kg, DeltaVCost::Norm::L2), settings_.fuel_time_weight_mps2};
+  }
+
   //! Create the planner of this objective once; later, hand it the new parts and parameters so
   //! that the memory it reserved is reused.
   template <class P, class M, class H, class C, class S, class Cn>
@@ -291,9 +316,9 @@ class RendezvousPlanner {
   State start_ = State::Zero();
   const char* invalid_ = "not configured";
   Active active_ = Active::None;
-  std::unique_ptr<PlannerT<MinTimeHeuristic, ElapsedTimeCost>> time_;
-  std::unique_ptr<PlannerT<MinDistanceHeuristic, PathLengthCost>> dist_;
-  std::unique_ptr<PlannerT<MinFuelHeuristic, DeltaVCost>> fuel_;
+  std::unique_ptr<PlannerT<TimeHeuristic, ElapsedTimeCost>> time_;
+  std::unique_ptr<PlannerT<DistanceHeuristic, DistanceCost>> dist_;
+  std::unique_ptr<PlannerT<FuelHeuristic, FuelCost>> fuel_;
   ResultType empty_{};
 };
 

@@ -35,6 +35,9 @@ struct RendezvousSettings {
   //! Goal-directed samples per expansion: the heuristic's own optimal control (guidance/
   //! samplers.hpp). 0 samples as the paper does.
   int guided_samples = 0;
+  //! Goal-directed samples beyond the second aim beside the goal, offset across the line by
+  //! this fraction of the distance (detours; guidance/samplers.hpp).
+  double aim_offset = 0.3;
   //! Step schedule: each edge lasts clamp(step_fraction × time to go, min_step_s, step_s);
   //! step_fraction = 0 gives every edge step_s (the paper's fixed step).
   double min_step_s = 5.0;
@@ -62,6 +65,11 @@ struct RendezvousSettings {
   //! Heuristic acceleration bounds of the body aligned with the target frame (tighter, but only
   //! near-optimistic when the body rotates; see MinTimeOptions / MinDistanceOptions).
   bool heuristic_assume_aligned = false;
+  //! Price on time added to the path-length objective, m per s (guidance/time_regularized.hpp):
+  //! makes rotating and waiting cost something, so the attitude goal is aimed for.
+  double distance_time_weight_mps = 0.01;
+  //! The same for the fuel objective, (m/s) per s: without it the fuel optimum drifts forever.
+  double fuel_time_weight_mps2 = 1e-4;
   bool synchronize_axes = true;      //!< min-time connection: straight, time-synchronised axes
   //! Also accept a generated, not yet selected, vertex in the goal. false (A*): only selected
   //! vertices end the search, which keeps the solution optimal over the sampled graph for an

@@ -91,6 +91,10 @@ struct ModelOptions {
   bool check_finite = true;   //!< reject (return false) edges that end in a non-finite state
   //! is_valid() rejects a state whose quaternion norm differs from 1 by more than this.
   double quat_norm_tolerance = 1e-6;
+  //! Body rate limit, rad/s (infinite: none): an edge that ends faster than this is invalid
+  //! unless it slows the body down, so a tumbling start can still be brought under control.
+  //! The default, 0.2 rad/s (11.5 deg/s), is beyond any rendezvous manoeuvre's rate.
+  double max_angular_rate_radps = 0.2;
 };
 
 //! Time derivative of the state (file comment) for body thrust/torque `u` held constant.
@@ -255,6 +259,7 @@ class SpacecraftModel {
     if (error_ != nullptr) return false;
     next = step(x, u, dt_s);
     if (options_.check_finite && !next.allFinite()) return false;
+    if (!rate_ok(x, next)) return false;
     return static_cast<bool>(checker_.edge_valid(x, next, dt_s));
   }
 
@@ -267,6 +272,7 @@ class SpacecraftModel {
       if (error_ != nullptr) return false;
       next = step(x, u, dt_s);
       if (options_.check_finite && !next.allFinite()) return false;
+      if (!rate_ok(x, next)) return false;
       return static_cast<bool>(checker_.edge_collision_free(x, next, dt_s));
     } else {
       return propagate(x, u, dt_s, next);
@@ -291,6 +297,13 @@ class SpacecraftModel {
   const Checker& checker() const noexcept { return checker_; }
 
  private:
+  //! The rate limit of ModelOptions: the end rate is within it, or lower than the start rate.
+  bool rate_ok(const State& from, const State& to) const noexcept {
+    const double lim2 = options_.max_angular_rate_radps * options_.max_angular_rate_radps;
+    const double w2 = to.template segment<3>(kOmega).squaredNorm();
+    return w2 <= lim2 || w2 < from.template segment<3>(kOmega).squaredNorm();
+  }
+
   SpacecraftParams params_;
   Checker checker_;
   ModelOptions options_;

@@ -14,8 +14,12 @@
 //!        - attitude: a per-body-axis bang-bang on the rotation vector to the goal attitude and
 //!          the rate to the goal rate, with the gyroscopic torque ω × Jω fed forward, scaled
 //!          into the torque box.
-//!      The second guided sample uses the other translation law, the third and later ones the
-//!      objective's law with the torque halved, then zeroed;
+//!      The second guided sample uses the other translation law. The third and later ones fly
+//!      the straight-line law toward aim points beside the goal, offset across the line to it
+//!      by `aim_offset` × the distance, at angles spread around the line: a chain that keeps
+//!      choosing one of them curves around whatever blocks the straight line and still ends at
+//!      the goal (the offset shrinks with the distance). These give the search detours to
+//!      choose from without knowing the obstacles;
 //!   2. `corners` bang-bang corners of the thrust box (zero torque), and single-axis torques,
 //!      walked from a per-vertex offset so every corner is used;
 //!   3. the rest uniform in the thrust and torque boxes (seeded; or Halton).
@@ -82,10 +86,14 @@ class GuidanceLaws {
     return t;
   }
 
-  Control control(const State& x, double dt, GuidanceLaw law, double torque_scale) const noexcept {
+  //! `aim_angle_rad` and `aim_offset` (fraction of the distance): the straight-line law toward
+  //! an aim point beside the goal (file comment); offset 0 aims at the goal.
+  Control control(const State& x, double dt, GuidanceLaw law, double torque_scale,
+                  double aim_offset = 0.0, double aim_angle_rad = 0.0) const noexcept {
     Control u = Control::Zero();
     const Eigen::Vector3d a_T =
-        law == GuidanceLaw::PerAxisBangBang ? bang_bang_accel(x, dt) : line_accel(x, dt);
+        law == GuidanceLaw::PerAxisBangBang ? bang_bang_accel(x, dt)
+                                            : line_accel(x, dt, aim_offset, aim_angle_rad);
     const Quat q = x.segment<4>(kQuat);
     Eigen::Vector3d f_B = rotation_matrix(q).transpose() * (mass_ * a_T);
     u.segment<3>(kThrust) = f_B * box_scale(f_B, umax_);
@@ -128,8 +136,19 @@ class GuidanceLaws {
   //! Straight-line law: the velocity wanted is along the line to the goal with the speed that
   //! still stops (or reaches the goal velocity) within the remaining distance; the command is
   //! the acceleration that reaches it within the edge, capped at the thrust acceleration.
-  Eigen::Vector3d line_accel(const State& x, double h) const noexcept {
-    const Eigen::Vector3d d = goal_.position_m - x.segment<3>(kPos);
+  Eigen::Vector3d line_accel(const State& x, double h, double offset, double angle) const noexcept {
+    Eigen::Vector3d d = goal_.position_m - x.segment<3>(kPos);
+    if (offset > 0.0) {
+      const double dn = d.norm();
+      if (dn > 1e-6) {
+        // A basis across the line, a smooth function of the line's direction.
+        const Eigen::Vector3d e = d / dn;
+        const Eigen::Vector3d ref =
+            std::fabs(e.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+        const Eigen::Vector3d a = e.cross(ref).normalized(), b = e.cross(a);
+        d += offset * dn * (std::cos(angle) * a + std::sin(angle) * b);
+      }
+    }
     const double L = d.norm();
     const Eigen::Vector3d v = x.segment<3>(kVel);
     Eigen::Vector3d v_want = goal_.velocity_mps;
@@ -174,6 +193,7 @@ struct SamplerOptions {
   SamplerKind kind = SamplerKind::CornersUniform;
   int corners = 8;             //!< bang-bang corners per expansion (CornersUniform)
   int guided = 0;              //!< goal-directed samples per expansion (0: the paper's sampling)
+  double aim_offset = 0.3;     //!< detour aims: offset across the line, fraction of the distance
   GuidanceLaw law = GuidanceLaw::PerAxisBangBang;  //!< the objective's own translation law
   double max_step_s = 5.0;     //!< longest edge, s
   double min_step_s = 5.0;     //!< shortest edge, s
@@ -215,12 +235,17 @@ class RendezvousSampler {
     }
     dt_s = last_dt_;
     if (k < opt_.guided) {
-      const GuidanceLaw other = opt_.law == GuidanceLaw::PerAxisBangBang
-                                    ? GuidanceLaw::StraightLine
-                                    : GuidanceLaw::PerAxisBangBang;
-      const GuidanceLaw law = k == 1 ? other : opt_.law;
-      const double torque = k <= 1 ? 1.0 : (k == 2 ? 0.5 : 0.0);
-      out = laws_.control(x, dt_s, law, torque);
+      if (k < 2) {
+        const GuidanceLaw other = opt_.law == GuidanceLaw::PerAxisBangBang
+                                      ? GuidanceLaw::StraightLine
+                                      : GuidanceLaw::PerAxisBangBang;
+        out = laws_.control(x, dt_s, k == 1 ? other : opt_.law, 1.0);
+      } else {
+        constexpr double kTwoPi = 6.283185307179586;
+        const int m = opt_.guided - 2;
+        const double angle = kTwoPi * static_cast<double>(k - 2) / static_cast<double>(m);
+        out = laws_.control(x, dt_s, GuidanceLaw::StraightLine, 1.0, opt_.aim_offset, angle);
+      }
       return;
     }
     k -= opt_.guided;
