@@ -40,6 +40,9 @@ target_include_directories(sbmpo INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(sbmpo INTERFACE cxx_std_17)
 target_link_libraries(sbmpo INTERFACE Eigen3::Eigen)
+# The floating-point contract is part of what a plan means (sbmpo/config.hpp): no FMA
+# contraction, so a plan is the same at -O0..-O3, with -march=native, and on g++ and clang++.
+target_compile_options(sbmpo INTERFACE $<$<OR:$<CXX_COMPILER_ID:GNU>,$<CXX_COMPILER_ID:Clang>>:-ffp-contract=off>)
 
 # ---- FCL obstacles: a separate INTERFACE target so the core stays Eigen-only ------------------
 if(SBMPO_BUILD_FCL)

@@ -49,3 +49,11 @@ add_test(NAME verify_unit
          COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/scripts/verify/tests
                  -t ${PROJECT_SOURCE_DIR}/scripts/verify)
 set_tests_properties(verify_unit PROPERTIES LABELS unit TIMEOUT 300)
+
+# Every public header compiles alone (a build-time check).
+add_subdirectory(headers)
+
+# Plan hashes for the floating-point contract check in CI (built with and without -march=native).
+add_executable(plan_hashes fp/plan_hashes.cpp)
+target_link_libraries(plan_hashes PRIVATE sbmpo::sbmpo)
+sbmpo_set_warnings(plan_hashes)
