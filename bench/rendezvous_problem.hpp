@@ -173,6 +173,14 @@ class SbmpoRendezvous {
     planner_ = std::make_unique<sc::RendezvousPlanner<Env>>();
     ok_ = planner_->configure(s.vehicle, s.goal, environment_for(s), s.settings) ==
           sbmpo::Status::Ok;
+    set_hints();
+  }
+  //! The spheres as the sampler's detour hints, inflated for the chaser and the margin.
+  void set_hints() {
+    std::vector<sc::GuidanceLaws::Hint> hints;
+    const double inflate = 0.5 * s_.vehicle.size_m.norm() + s_.clearance_m;
+    for (const Sphere& b : s_.spheres) hints.push_back({b.centre_m, b.radius_m + inflate});
+    planner_->set_obstacle_hints(hints);
   }
   bool ok() const noexcept { return ok_; }
   const char* invalid_parameter() const noexcept { return planner_->invalid_parameter(); }
@@ -180,6 +188,7 @@ class SbmpoRendezvous {
   bool reconfigure(const sc::RendezvousSettings& st) {
     s_.settings = st;
     ok_ = planner_->configure(s_.vehicle, s_.goal, environment_for(s_), st) == sbmpo::Status::Ok;
+    set_hints();
     return ok_;
   }
   SbmpoRun plan() {

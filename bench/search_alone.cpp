@@ -70,6 +70,10 @@ int main(int argc, char** argv) {
     bench::SbmpoRendezvous p(s);
     if (!p.ok()) { std::fprintf(stderr, "configure: %s\n", p.invalid_parameter()); return 2; }
     const bench::SbmpoRun r = p.plan();
+    if (std::getenv("IMPROVE")) {
+      for (const auto& im : p.last().improvements)
+        std::printf("  improvement t=%.3f s cost=%.2f it=%lld\n", im.time_s, im.cost, (long long)im.iterations);
+    }
     if (std::getenv("DUMP")) {
       const auto& res = p.last();
       for (std::size_t i = 0; i < res.states.size(); ++i) {

@@ -78,6 +78,28 @@ struct Obstacle {
   }
 };
 
+//! A sphere that contains the obstacle (target frame): centre and radius, m.
+struct BoundingSphere {
+  Eigen::Vector3d center_m = Eigen::Vector3d::Zero();
+  double radius_m = 0.0;
+};
+inline BoundingSphere bounding_sphere(const ObstacleShape& shape) noexcept {
+  struct Visit {
+    BoundingSphere operator()(const obstacles::Sphere& o) const noexcept { return {o.center_m, o.radius_m}; }
+    BoundingSphere operator()(const obstacles::Box& o) const noexcept { return {o.center_m, 0.5 * o.size_m.norm()}; }
+    BoundingSphere operator()(const obstacles::Cylinder& o) const noexcept {
+      return {o.center_m, std::hypot(o.radius_m, 0.5 * o.length_m)};
+    }
+    BoundingSphere operator()(const obstacles::Mesh& o) const noexcept {
+      double r = 0.0;
+      if (o.triangles)
+        for (const Eigen::Vector3d& v : o.triangles->vertices) r = std::fmax(r, v.norm());
+      return {o.position_m, o.scale * r};  // about the mesh origin: any attitude
+    }
+  };
+  return std::visit(Visit{}, shape);
+}
+
 //! What validate() reports: empty field when the problem is usable.
 struct ProblemError {
   std::string field;    //!< YAML path of the offending field, e.g. "obstacles[2].radius"

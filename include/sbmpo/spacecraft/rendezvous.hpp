@@ -155,7 +155,18 @@ class RendezvousPlanner {
     if (st != Status::Ok)
       return ProblemError{std::string("planner.") + (invalid_ ? invalid_ : "?"), "is not usable"};
     start_ = problem.start;
+    std::vector<GuidanceLaws::Hint> hints;
+    const double inflate = 0.5 * problem.spacecraft.size_m.norm() + problem.planner.clearance_m;
+    for (const Obstacle& o : problem.obstacles) {
+      const BoundingSphere b = bounding_sphere(o.shape);
+      hints.push_back({b.center_m, b.radius_m + inflate});
+    }
+    set_obstacle_hints(hints);
     return {};
+  }
+  //! The obstacles the sampler's detour aims go around (guidance/samplers.hpp); allocates.
+  void set_obstacle_hints(const std::vector<GuidanceLaws::Hint>& hints) {
+    visit_void([&](auto& pl) { pl.sampler().set_obstacle_hints(hints); });
   }
   //! Plan from the configured Problem's start.
   const ResultType& plan() noexcept { return plan(start_); }

@@ -14,12 +14,15 @@
 //!        - attitude: a per-body-axis bang-bang on the rotation vector to the goal attitude and
 //!          the rate to the goal rate, with the gyroscopic torque ω × Jω fed forward, scaled
 //!          into the torque box.
-//!      The second guided sample uses the other translation law. The third and later ones fly
-//!      the straight-line law toward aim points beside the goal, offset across the line to it
-//!      by `aim_offset` × the distance, at angles spread around the line: a chain that keeps
-//!      choosing one of them curves around whatever blocks the straight line and still ends at
-//!      the goal (the offset shrinks with the distance). These give the search detours to
-//!      choose from without knowing the obstacles;
+//!      The second guided sample uses the other translation law. The third and later ones are
+//!      detours, at angles spread around the line to the goal:
+//!        - when an obstacle (its bounding sphere, inflated by the chaser's half diagonal and the
+//!          clearance; set_obstacle_hints()) blocks the line to the goal, the chaser flies
+//!          toward aim points on a ring around the first such obstacle, with the speed that
+//!          still stops within the path through the aim point to the goal;
+//!        - otherwise toward aim points beside the goal, offset across the line by `aim_offset`
+//!          × the distance (the offset shrinks with the distance, so a chain that keeps choosing
+//!          one curves around what the hints do not show, and still ends at the goal);
 //!   2. `corners` bang-bang corners of the thrust box (zero torque), and single-axis torques,
 //!      walked from a per-vertex offset so every corner is used;
 //!   3. the rest uniform in the thrust and torque boxes (seeded; or Halton).
@@ -71,6 +74,68 @@ class GuidanceLaws {
 
   void set_goal(const GoalRegion& g) noexcept { goal_ = g; }
   const GoalRegion& goal() const noexcept { return goal_; }
+
+  //! Bounding sphere of an obstacle, already inflated for the chaser (target frame, m).
+  struct Hint {
+    Eigen::Vector3d center_m;
+    double radius_m;
+  };
+  //! The obstacles the detour aims go around (copied; allocates). At most kMaxHints are kept:
+  //! beyond that the detours ignore obstacles (the search still checks every one).
+  static constexpr std::size_t kMaxHints = 256;
+  void set_obstacle_hints(const std::vector<Hint>& hints) {
+    hints_.assign(hints.begin(), hints.begin() + static_cast<std::ptrdiff_t>(std::min(hints.size(), kMaxHints)));
+  }
+
+  //! The first hint the segment from x to the goal passes through (nearest along the segment),
+  //! or -1.
+  int blocking_hint(const State& x) const noexcept {
+    const Eigen::Vector3d a = x.segment<3>(kPos);
+    const Eigen::Vector3d ab = goal_.position_m - a;
+    const double ab2 = ab.squaredNorm();
+    if (!(ab2 > 0.0)) return -1;
+    int best = -1;
+    double best_t = 2.0;
+    for (std::size_t i = 0; i < hints_.size(); ++i) {
+      const Hint& h = hints_[i];
+      const Eigen::Vector3d ac = h.center_m - a;
+      const double t = std::clamp(ac.dot(ab) / ab2, 0.0, 1.0);
+      if ((ac - t * ab).squaredNorm() >= h.radius_m * h.radius_m) continue;
+      if ((ac).squaredNorm() < h.radius_m * h.radius_m) continue;  // already beside it: let it be
+      if (t < best_t) {
+        best_t = t;
+        best = static_cast<int>(i);
+      }
+    }
+    return best;
+  }
+
+  //! The detour of angle `angle_rad` (file comment), as a control.
+  Control detour(const State& x, double dt, double aim_offset, double angle_rad) const noexcept {
+    const int b = blocking_hint(x);
+    if (b < 0) return control(x, dt, GuidanceLaw::StraightLine, 1.0, aim_offset, angle_rad);
+    const Hint& h = hints_[static_cast<std::size_t>(b)];
+    const Eigen::Vector3d r = x.segment<3>(kPos);
+    const Eigen::Vector3d e = (goal_.position_m - r).normalized();
+    const Eigen::Vector3d ref =
+        std::fabs(e.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d a = e.cross(ref).normalized(), c = e.cross(a);
+    const Eigen::Vector3d aim =
+        h.center_m + (1.25 * h.radius_m + 1.0) * (std::cos(angle_rad) * a + std::sin(angle_rad) * c);
+    Control u = control(x, dt, GuidanceLaw::StraightLine, 1.0);  // the attitude law, and a default
+    const Eigen::Vector3d to_aim = aim - r;
+    const double la = to_aim.norm();
+    if (!(la > 1e-6)) return u;
+    const double total = la + (goal_.position_m - aim).norm();
+    const double vg = goal_.velocity_mps.norm();
+    const double speed = std::sqrt(vg * vg + 2.0 * 0.9 * accel_ * total);
+    Eigen::Vector3d acc = (to_aim * (speed / la) - x.segment<3>(kVel)) / std::fmax(dt, 1e-9);
+    const double n = acc.norm();
+    if (n > accel_) acc *= accel_ / n;
+    Eigen::Vector3d f_B = rotation_matrix(x.segment<4>(kQuat)).transpose() * (mass_ * acc);
+    u.segment<3>(kThrust) = f_B * box_scale(f_B, umax_);
+    return u;
+  }
 
   //! Time-to-go estimate used by the step schedule, s: the larger of the per-axis translation
   //! bang-bang time and the per-axis attitude bang-bang time.
@@ -186,6 +251,7 @@ class GuidanceLaws {
   double mass_ = 100.0;
   double accel_ = 0.01;
   GoalRegion goal_{};
+  std::vector<Hint> hints_;
 };
 
 //! Settings of RendezvousSampler (the `planner:` keys of the same names).
@@ -213,6 +279,7 @@ class RendezvousSampler {
         corners_(make_corners(p)) {}
 
   void set_goal(const GoalRegion& g) noexcept { laws_.set_goal(g); }
+  void set_obstacle_hints(const std::vector<GuidanceLaws::Hint>& hints) { laws_.set_obstacle_hints(hints); }
   void reset(std::uint64_t seed) noexcept {
     uniform_.reset(seed);
     halton_.reset(seed);
@@ -244,7 +311,7 @@ class RendezvousSampler {
         constexpr double kTwoPi = 6.283185307179586;
         const int m = opt_.guided - 2;
         const double angle = kTwoPi * static_cast<double>(k - 2) / static_cast<double>(m);
-        out = laws_.control(x, dt_s, GuidanceLaw::StraightLine, 1.0, opt_.aim_offset, angle);
+        out = laws_.detour(x, dt_s, opt_.aim_offset, angle);
       }
       return;
     }
