@@ -167,6 +167,12 @@ class Planner {
     progress_user_ = user;
     progress_interval_ = interval > 0 ? interval : 4096;
   }
+  //! Change the wall-clock budget of the next plans (s; <= 0: none) without set_params() (no
+  //! allocation): a replanning loop's latency budget.
+  void set_time_budget_s(double budget_s) noexcept {
+    params_.time_budget_s = std::isfinite(budget_s) && budget_s > 0.0 ? budget_s : 0.0;
+  }
+
   //! Optional cancel flag, read before every expansion: when it reads true, plan() stops with
   //! Status::Cancelled (or Solved, with the incumbent, if there is one). nullptr: none.
   void set_cancel_flag(const std::atomic<bool>* flag) noexcept { cancel_ = flag; }
@@ -181,11 +187,14 @@ class Planner {
     return plan(start);
   }
 
-  //! Plan with a warm start: the `n` (control, duration) pairs are integrated from `start`
-  //! through the model and, when every edge is valid and the end is in the goal, become the
-  //! first incumbent; the search then looks for cheaper solutions within the improvement budget
-  //! (Params::improve_iterations / improve_until_time_budget). Result::warm_started says
-  //! whether the warm start was usable. n is capped at kMaxConnectSegments.
+  //! Plan with a warm start: the `n` (control, duration) pairs (e.g. the rest of the previous
+  //! plan) are integrated from `start` through the model, edge by edge with every check, and
+  //! each state reached becomes a vertex of the graph, so the search starts from the whole
+  //! chain (the deepest vertex, nearest the goal, first) and the connector can take any of them
+  //! to the goal. When the chain is valid to its end and ends in the goal, it is the first
+  //! incumbent (Result::warm_started) and the search looks for cheaper solutions within the
+  //! improvement budget. The chain stops at its first invalid edge. Result::warm_start_vertices
+  //! counts the vertices it gave. n is capped at kMaxConnectSegments.
   const ResultType& plan_warm(const State& start, const Control* controls, const double* durations_s,
                               int n) noexcept {
     return run(start, controls, durations_s, n);
@@ -302,12 +311,7 @@ class Planner {
       found(0, 0, 0.0);
       proven = true;  // nothing is cheaper than standing still at zero cost
     } else if (warm_n > 0 && warm_u != nullptr && warm_dt != nullptr) {
-      const int n = warm_n < kMaxConnectSegments ? warm_n : kMaxConnectSegments;
-      double c = 0.0;
-      if (integrate_segments(start, warm_u, warm_dt, n, c) && goal_.contains(conn_x_[n - 1])) {
-        r.warm_started = true;
-        found(0, n, c);
-      }
+      seed_chain(warm_u, warm_dt, warm_n, w, found);
     }
 
     Control u{};
@@ -498,6 +502,37 @@ class Planner {
     return grid_.key(x, 0);
   }
 
+  //! The warm start's chain of vertices from the root (see plan_warm()).
+  template <class Found>
+  void seed_chain(const Control* u, const double* dt, int n, double w, const Found& found) noexcept {
+    const auto key_of = [this](std::uint32_t id) noexcept { return key_for(pool_[id].x); };
+    if (n > kMaxConnectSegments) n = kMaxConnectSegments;
+    std::uint32_t parent = 0;
+    for (int i = 0; i < n; ++i) {
+      if (count_ >= static_cast<std::uint32_t>(params_.max_nodes)) return;
+      if (!(dt[i] > 0.0) || !std::isfinite(dt[i])) return;
+      State next;
+      if (!model_.propagate(pool_[parent].x, u[i], dt[i], next)) return;
+      const double g = pool_[parent].g + cost_(pool_[parent].x, u[i], next, dt[i]);
+      const double h = heuristic_(next);
+      const std::uint32_t id = count_;
+      Node& nd = new_node(next, u[i], g, h, parent, pool_[parent].depth + 1);
+      nd.t_s = pool_[parent].t_s + dt[i];
+      const CellKey k = key_for(next);
+      const std::size_t slot = grid_.probe(k, key_of);
+      if (grid_.occupant(slot) == ImplicitGrid::kNone) grid_.set(slot, k, id, key_of);
+      open_.push({g + w * h, h, id});
+      ++result_.warm_start_vertices;
+      if (goal_.contains(next)) {
+        result_.warm_started = true;
+        found(id, 0, g);
+        pool_[id].closed = true;
+        return;
+      }
+      parent = id;
+    }
+  }
+
   //! Integrate n (control, duration) pairs from x into conn_x_, accumulating the cost in c.
   bool integrate_segments(const State& from, const Control* u, const double* dt, int n,
                           double& c) noexcept {
@@ -612,6 +647,7 @@ class Planner {
     r.first_solution_iterations = -1;
     r.optimality_proven = false;
     r.warm_started = false;
+    r.warm_start_vertices = 0;
   }
 
   void extract_path(std::uint32_t last, int segments) noexcept {

@@ -78,7 +78,8 @@ struct Result {
   //! True when the search ended because nothing cheaper could remain (within the heuristic's
   //! admissibility and the sampled graph), not because a limit or the improvement budget ran out.
   bool optimality_proven = false;
-  bool warm_started = false;     //!< the warm-start trajectory was valid and became the first incumbent
+  bool warm_started = false;     //!< the warm-start chain was valid, reached the goal and became the first incumbent
+  int warm_start_vertices = 0;   //!< vertices the warm-start chain put in the graph
 
   bool solved() const noexcept { return status == Status::Solved; }
 };

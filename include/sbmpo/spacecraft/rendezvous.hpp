@@ -198,6 +198,11 @@ class RendezvousPlanner {
   void set_progress_callback(ProgressCallback cb, void* user, int interval = 4096) noexcept {
     visit_void([&](auto& pl) { pl.set_progress_callback(cb, user, interval); });
   }
+  //! The wall-clock budget of the next plans, s (no allocation; see Planner::set_time_budget_s).
+  void set_time_budget_s(double budget_s) noexcept {
+    settings_.time_budget_s = budget_s;
+    visit_void([&](auto& pl) { pl.set_time_budget_s(budget_s); });
+  }
   void set_cancel_flag(const std::atomic<bool>* flag) noexcept {
     visit_void([&](auto& pl) { pl.set_cancel_flag(flag); });
   }
