@@ -5,8 +5,12 @@ include(SbmpoWarnings)
 # One executable per test source. Folders map to the targets the tests need:
 #   core/       sbmpo::sbmpo only (Eigen)        spacecraft/  sbmpo::sbmpo only
 #   fcl/        sbmpo::fcl                       cli/         the sbmpo-plan binary
+#   slow/       sbmpo::sbmpo only, label `slow` instead of `unit`
 function(sbmpo_add_gtest src)
-  cmake_parse_arguments(A "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(A "" "LABEL" "LIBS" ${ARGN})
+  if(NOT A_LABEL)
+    set(A_LABEL unit)
+  endif()
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE sbmpo::sbmpo GTest::gtest GTest::gtest_main ${A_LIBS})
@@ -16,13 +20,20 @@ function(sbmpo_add_gtest src)
                            -fno-sanitize-recover=all)
     target_link_options(${name} PRIVATE -fsanitize=address,undefined)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${A_LABEL})
 endfunction()
 
 file(GLOB SBMPO_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 file(GLOB SBMPO_SC_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/spacecraft/*.cpp)
 foreach(t ${SBMPO_CORE_TESTS} ${SBMPO_SC_TESTS})
   sbmpo_add_gtest(${t})
+endforeach()
+
+# Long property tests (100 000 random cases and more), each TEST one ctest test labelled `slow`:
+#   ctest -L slow        (ctest -L unit leaves them out)
+file(GLOB SBMPO_SLOW_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/slow/*.cpp)
+foreach(t ${SBMPO_SLOW_TESTS})
+  sbmpo_add_gtest(${t} LABEL slow)
 endforeach()
 
 # The core compiled with -fno-exceptions, as flight software builds it.
