@@ -3,6 +3,7 @@
 #       ctest -L bench
 #   - scaling: planning time and node count vs obstacles, distance and samples (needs sbmpo::fcl)
 #   - compare: sbmpo against OMPL on the same problems (needs OMPL; Debian's libompl-dev)
+#   - fuel_transfers: minimum-fuel plans under HCW against the two-impulse CW transfer
 include(SbmpoWarnings)
 
 set(SBMPO_HAVE_SPACECRAFT ON)
@@ -62,6 +63,12 @@ if(SBMPO_HAVE_RENDEZVOUS)
   target_compile_definitions(targets PRIVATE SBMPO_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_test(NAME bench_targets_quick COMMAND targets --repeats 1 --layouts 3 --no-results)
   set_tests_properties(bench_targets_quick PROPERTIES LABELS bench TIMEOUT 180)
+endif()
+
+# ---- minimum-fuel plans under HCW against the two-impulse CW transfer (core only) ---------------
+#   fuel_transfers [--altitude-km 400] [--seed 1] [--patience 300]   (prints a Markdown table)
+if(SBMPO_HAVE_SPACECRAFT)
+  sbmpo_bench_exe(fuel_transfers SOURCES fuel_transfers.cpp)
 endif()
 
 # ---- sbmpo against OMPL ------------------------------------------------------------------------
