@@ -372,7 +372,7 @@ inline long run_hcw(Suite& suite, const sc::SpacecraftParams& p, const char* tag
   const std::string t = tag;
   const char* names[10] = {" BasicMinTime<Hcw>/None",
                            " BasicMinTime<Hcw>/Geodesic",
-                           " BasicMinTime<Hcw>/Geodesic, 0 refinements",
+                           " BasicMinTime<Hcw>/Geodesic, 1 refinement",
                            " MinTime (free space) flown in HCW",
                            " BasicMinDistance<Hcw> (goal at rest)",
                            " BasicMinDistance<Hcw> (moving goal: |d|)",
@@ -383,8 +383,8 @@ inline long run_hcw(Suite& suite, const sc::SpacecraftParams& p, const char* tag
   const bool claimed[10] = {true, true, true, false, true, true, false, true, true, false};
   Stat* st[10];
   for (int k = 0; k < 10; ++k) st[k] = &suite.get(t + names[k], claimed[k]);
-  sc::MinTimeOptions zero = mt_opts(sc::AttitudeBound::Geodesic, false);
-  zero.natural_refinements = 0;
+  sc::MinTimeOptions one = mt_opts(sc::AttitudeBound::Geodesic, false);
+  one.natural_refinements = 1;
   long refined = 0;
   for (long i = 0; i < programs; ++i) {
     const State goal = random_goal(rng, 0.5);
@@ -394,7 +394,7 @@ inline long run_hcw(Suite& suite, const sc::SpacecraftParams& p, const char* tag
       const State& x = o.start;
       out.push_back({st[0], sc::BasicMinTimeHeuristic<Hcw>(p, goal, mt_opts(sc::AttitudeBound::None, false), hcw)(x), o.time_s});
       out.push_back({st[1], sc::BasicMinTimeHeuristic<Hcw>(p, goal, mt_opts(sc::AttitudeBound::Geodesic, false), hcw)(x), o.time_s});
-      out.push_back({st[2], sc::BasicMinTimeHeuristic<Hcw>(p, goal, zero, hcw)(x), o.time_s});
+      out.push_back({st[2], sc::BasicMinTimeHeuristic<Hcw>(p, goal, one, hcw)(x), o.time_s});
       out.push_back({st[3], sc::MinTimeHeuristic(p, goal)(x), o.time_s});
       out.push_back({rest ? st[4] : st[5], sc::BasicMinDistanceHeuristic<Hcw>(p, goal, sc::MinDistanceOptions{}, hcw)(x), o.arc_m});
       out.push_back({st[6], sc::MinDistanceHeuristic(p, goal)(x), o.arc_m});

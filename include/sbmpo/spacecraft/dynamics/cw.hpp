@@ -183,7 +183,7 @@ struct TwoImpulse {
   double rcond = 0.0;
   //! For policies whose orbit-normal axis z is decoupled (Hcw, FreeSpace): which block of Φ_rv
   //! is singular. HCW: out-of-plane at n T = kπ; in-plane at n T = 2kπ and where
-  //! tan(n T / 2) = 3 n T / 8 (n T ≈ 8.83, 15.2, ...), from det = (8(1 − c) − 3 θ s) / n².
+  //! tan(n T / 2) = 3 n T / 8 (n T ≈ 8.84, 15.36, 21.75, ...), from det = (8(1 − c) − 3 θ s) / n².
   bool in_plane_singular = false;
   bool out_of_plane_singular = false;
   //! When Singular: dv1 is the minimum-norm least-squares choice (pseudo-inverse) and this is how

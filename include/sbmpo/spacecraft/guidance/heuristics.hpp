@@ -168,10 +168,20 @@ struct MinTimeOptions {
   bool assume_aligned = false;
   //! Geodesic (default): admissible. PerAxis is tighter for small, rate-free errors but
   //! overestimates elsewhere (see AttitudeBound); None leaves the attitude out.
+  //!
+  //! What the default costs (bench/targets --repeats 3 --layouts 5, Geodesic against PerAxis):
+  //! with the analytic connection (the library default) no plan changed (same paths, nodes and
+  //! durations in every row). Without it (the paper's steps 1-6 alone, weight 3, the coarse
+  //! grid of that bench) the uncluttered min-time search that PerAxis solved in 1.3 s
+  //! (127 642 nodes) hits the 1e6 node limit, and scenario (b) drops from 5/5 to 0/5 solved:
+  //! PerAxis's overestimate acts as extra greed on the attitude. For such searches PerAxis
+  //! remains available, knowingly inadmissible.
   AttitudeBound attitude = AttitudeBound::Geodesic;
   //! Rotating-frame policies only: extra fixed-point rounds of the natural-acceleration widening
-  //! (each costs two more bang-bang evaluations and tightens the bound; 0 = one evaluation).
-  int natural_refinements = 1;
+  //! (0 = one widened evaluation). Each round costs two more bang-bang evaluations (BasicMinTime
+  //! <Hcw> about 2x slower with 1) and, measured on the backward-integration programs, raises
+  //! the mean h / achievable by only 0.7 % (0.537 -> 0.541), hence the default of 0.
+  int natural_refinements = 0;
 };
 
 //! Minimum-time estimate (s), after section III.A: the time-optimal bang-bang solution of eq. (6)
