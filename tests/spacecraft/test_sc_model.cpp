@@ -389,3 +389,39 @@ TEST(ScModel, SingleSubstepAccuracyForTable2Vehicle) {
   EXPECT_LT(worst_pos, 1e-7);
   EXPECT_LT(worst_att, 1e-7);
 }
+
+// Gimbal lock: at pitch = ±90 deg (and within rounding of it) the angles must still reproduce the
+// rotation. The earlier formula took atan2 of two rounding-level numbers there and came back with
+// yaw and roll errors up to pi.
+TEST(Attitude, EulerAtGimbalLockReproducesTheRotation) {
+  const double deltas[] = {0.0, 1e-12, 1e-9, 1e-8, 1e-7, 2e-7, 1e-6, 1e-5, 1e-3};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> ang(-kPi, kPi);
+  for (const double sign : {1.0, -1.0}) {
+    for (const double d : deltas) {
+      for (int i = 0; i < 200; ++i) {
+        const double yaw = ang(rng), roll = ang(rng);
+        const double pitch = sign * (0.5 * kPi - d);
+        for (const double qs : {1.0, -1.0}) {
+          const Quat q = qs * sc::quat_from_euler_zyx_rad(yaw, pitch, roll);
+          const Eigen::Vector3d e = sc::euler_zyx_rad_from_quat(q);
+          EXPECT_TRUE(e.allFinite());
+          EXPECT_LE(std::fabs(e[1]), 0.5 * kPi);
+          EXPECT_LE(std::fabs(e[0]), kPi);
+          EXPECT_LE(std::fabs(e[2]), kPi);
+          const Quat back = sc::quat_from_euler_zyx_rad(e[0], e[1], e[2]);
+          EXPECT_LT(sc::attitude_angle_rad(q, back), 1e-6)
+              << "yaw " << yaw << " pitch " << pitch << " roll " << roll;
+        }
+      }
+    }
+  }
+  // Exactly at the singularity: pitch is exactly ±pi/2 and roll is 0.
+  const Eigen::Vector3d e = sc::euler_zyx_rad_from_quat(sc::quat_from_euler_zyx_rad(0.3, 0.5 * kPi, -0.2));
+  EXPECT_DOUBLE_EQ(e[1], 0.5 * kPi);
+  EXPECT_EQ(e[2], 0.0);
+  EXPECT_NEAR(e[0], 0.5, 1e-12);  // yaw - roll at pitch +90 deg
+  const Eigen::Vector3d f = sc::euler_zyx_rad_from_quat(sc::quat_from_euler_zyx_rad(0.3, -0.5 * kPi, -0.2));
+  EXPECT_DOUBLE_EQ(f[1], -0.5 * kPi);
+  EXPECT_NEAR(f[0], 0.1, 1e-12);  // yaw + roll at pitch -90 deg
+}

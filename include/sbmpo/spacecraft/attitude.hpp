@@ -70,12 +70,28 @@ inline Quat quat_from_euler_zyx_rad(double yaw_rad, double pitch_rad, double rol
 
 //! (yaw, pitch, roll) in rad from a unit quaternion, the inverse of quat_from_euler_zyx_rad.
 //! pitch is in [-pi/2, pi/2]; yaw and roll in (-pi, pi]. At pitch = ±pi/2 (gimbal lock) only
-//! yaw - roll (or yaw + roll) is defined; the split returned there is arbitrary but consistent.
+//! yaw - roll (pitch +pi/2) or yaw + roll (pitch -pi/2) is defined: roll is set to 0 there and
+//! yaw = 2 atan2(z, w) carries the whole rotation about the vertical (both signs, from
+//! q = qz(yaw) ⊗ qy(±pi/2) ⊗ qx(0)). The branch is taken when cos(pitch) < 1e-7, where the
+//! regular formulas' atan2 of two rounding-level numbers would be meaningless; on either side
+//! quat_from_euler_zyx_rad of the result reproduces the rotation to about 1e-7 rad.
+//! cos(pitch) comes from the first column of R (hypot of R00, R10), which keeps its digits
+//! near the singularity where 1 - sin(pitch) does not.
 inline Eigen::Vector3d euler_zyx_rad_from_quat(const Quat& q) noexcept {
+  constexpr double kPi = 3.14159265358979323846;
   const double w = q[0], x = q[1], y = q[2], z = q[3];
-  const double s = std::fmax(-1.0, std::fmin(1.0, 2.0 * (w * y - z * x)));
-  const double yaw = std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
-  const double pitch = std::asin(s);
+  const double r00 = 1.0 - 2.0 * (y * y + z * z);  // cos(pitch) cos(yaw)
+  const double r10 = 2.0 * (w * z + x * y);        // cos(pitch) sin(yaw)
+  const double s = std::fmax(-1.0, std::fmin(1.0, 2.0 * (w * y - z * x)));  // sin(pitch)
+  const double cp = std::hypot(r00, r10);
+  if (cp < 1e-7) {
+    double yaw = 2.0 * std::atan2(z, w);
+    if (yaw > kPi) yaw -= 2.0 * kPi;
+    if (yaw <= -kPi) yaw += 2.0 * kPi;
+    return Eigen::Vector3d(yaw, s > 0.0 ? 0.5 * kPi : -0.5 * kPi, 0.0);
+  }
+  const double yaw = std::atan2(r10, r00);
+  const double pitch = std::atan2(s, cp);
   const double roll = std::atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
   return Eigen::Vector3d(yaw, pitch, roll);
 }
