@@ -1,22 +1,12 @@
-# sbmpo-plan: the command-line planner on YAML scenarios. Kept out of the header-only core:
-# yaml-cpp and the process/file plumbing are CLI dependencies only.
-find_package(yaml-cpp REQUIRED)
+# sbmpo-plan: the command-line planner on YAML scenarios. Reading and writing are the sbmpo::io
+# headers (include/sbmpo/io/); src/ is the application: arguments, steps, batch, progress, plot.
 find_package(Threads REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
 include(SbmpoWarnings)
 
-# The scenario parser and output writers, shared by the tool and its tests.
-add_library(sbmpo_cli_core STATIC scenario.cpp output.cpp run.cpp)
-target_include_directories(sbmpo_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sbmpo_cli_core PUBLIC sbmpo::sbmpo yaml-cpp Threads::Threads)
-if(TARGET sbmpo::fcl)
-  target_link_libraries(sbmpo_cli_core PUBLIC sbmpo::fcl)
-  target_compile_definitions(sbmpo_cli_core PUBLIC SBMPO_CLI_HAVE_FCL=1)
-endif()
-target_compile_features(sbmpo_cli_core PUBLIC cxx_std_17)
-sbmpo_set_warnings(sbmpo_cli_core)
-
-add_executable(sbmpo-plan main.cpp)
-target_link_libraries(sbmpo-plan PRIVATE sbmpo_cli_core)
+add_executable(sbmpo-plan main.cpp plot.cpp)
+target_include_directories(sbmpo-plan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sbmpo-plan PRIVATE sbmpo::io sbmpo::fcl CLI11::CLI11 Threads::Threads)
 # Where --plot looks for scripts/plot_trajectory.py: the source tree, then the install prefix.
 target_compile_definitions(sbmpo-plan PRIVATE
   SBMPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -7,24 +7,19 @@
 //!              [--seed N]
 //!
 //! Exit codes: 0 solved (batch: all solved), 1 no solution within the limits (batch: at least
-//! one unsolved, none invalid), 2 invalid input, bad usage, or an output that cannot be written.
+//! one unsolved, none invalid), 2 invalid input, bad usage, an output that cannot be written, or
+//! out of memory; 128 + N when stopped by signal N (SIGINT, SIGTERM, SIGHUP).
 //!
-//! Stale outputs: once the arguments are understood, every output path of the run (the CSV, the
-//! summary, the plot) is removed before the scenario is even read, and each output is then
-//! written to a temporary file in the same directory and renamed into place. So whatever way
-//! the run fails (bad scenario, no solution without --partial, a crash, Ctrl-C), what is left
-//! at an output path is either nothing or a complete file of this run. On exit 1 the summary
-//! (which records the failure) is still written; the CSV and the plot only with --partial.
+//! The application only: argument parsing (CLI11), the order of the steps, the progress line,
+//! batch threads and the plot child. Reading, writing and the file rules are sbmpo::io
+//! (include/sbmpo/io/); planning is the library's RendezvousPlanner; the obstacle environment
+//! is built in environment.hpp.
 
 #include <algorithm>
 #include <atomic>
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
-#include <exception>
-#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <new>
@@ -34,21 +29,27 @@
 #include <thread>
 #include <vector>
 
-#include <spawn.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include "output.hpp"
-#include "run.hpp"
-#include "scenario.hpp"
+#include <CLI/CLI.hpp>
+
+#include "environment.hpp"
+#include "plot.hpp"
+#include "sbmpo/io/output_files.hpp"
+#include "sbmpo/io/scenario_yaml.hpp"
+#include "sbmpo/io/summary_json.hpp"
+#include "sbmpo/io/text.hpp"
+#include "sbmpo/io/trajectory_csv.hpp"
+#include "sbmpo/spacecraft/rendezvous.hpp"
 #include "sbmpo/version.hpp"
 
-extern char** environ;
-
-namespace cli = sbmpo::cli;
-
 namespace {
+
+namespace io = sbmpo::io;
+namespace sc = sbmpo::spacecraft;
+using Clock = std::chrono::steady_clock;
+using Planner = sc::RendezvousPlanner<sbmpo::app::Environment>;
 
 constexpr int kExitSolved = 0;
 constexpr int kExitNoSolution = 1;
@@ -61,62 +62,24 @@ const char* const kUsage =
     "                  [--quiet] [--seed N]\n"
     "       sbmpo-plan --help | --version\n";
 
-void print_help() {
-  std::cout << kUsage << R"(
-Plan a 6-DOF spacecraft rendezvous with Sampling-Based Model Predictive Optimization.
-
-Single scenario:
-  --out F.csv       trajectory CSV (default: the scenario's name with .csv, beside it)
-                    header t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,ux,uy,uz,taux,tauy,tauz
-                    (SI; q body->target, scalar first; omega, u, tau in the body frame;
-                    row i's control is held over [t_i, t_i+1), the last row's is zero)
-  --summary F.json  JSON summary (written on exit 0 and 1)
-  --plot F.png      draw the path and the profiles (needs /usr/bin/python3 with matplotlib)
-  --partial         on no solution, still write the best partial path (CSV and plot)
-  --quiet           no progress line on stderr
-  --seed N          override planner.seed
-
-Batch (one CSV row per scenario, in input order):
-  --jobs N          plan N scenarios at a time, one planner per thread (default 1)
-  --shard K/N       take scenarios K, K+N, K+2N, ... (K from 0), e.g. for Slurm job arrays:
-                    --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT
-  --out F.csv       results file (default: stdout)
-  Merge shards: head -n1 shard-0.csv > all.csv && tail -q -n +2 shard-*.csv >> all.csv
+const char* const kFooter = R"(
+Outputs are written to a temporary file beside them and renamed into place once complete; an
+existing file keeps its mode and owner; a device or FIFO (/dev/null, a named pipe) is written
+through; '-' is standard output. No output may be an input or another output. A scenario read
+from standard input ('-' or /dev/stdin) needs --out.
 
 Exit codes: 0 solved, 1 no solution within the limits (batch: some unsolved),
-            2 invalid input, usage, or an output that cannot be written.
+            2 invalid input, usage, an output that cannot be written, or out of memory,
+            128+N stopped by signal N.
 Errors are one line on stderr: FILE: KEY.PATH: MESSAGE (syntax errors FILE:LINE:COL: ...).
 )";
-}
+
+//! One line on stderr, made terminal-safe (user strings may hold escape bytes).
+void say(const std::string& line) { std::cerr << io::terminal_safe(line) << "\n" << std::flush; }
 
 [[noreturn]] void usage_error(const std::string& msg) {
-  std::cerr << "sbmpo-plan: " << msg << "\n" << kUsage;
+  std::cerr << "sbmpo-plan: " << io::terminal_safe(msg) << "\n" << kUsage << std::flush;
   std::exit(kExitInvalid);
-}
-
-//! Split "--key=value" into key and value; plain "--key" has no value.
-struct Arg {
-  std::string key;
-  std::optional<std::string> inline_value;
-};
-
-Arg split_arg(const std::string& a) {
-  const auto eq = a.find('=');
-  if (a.rfind("--", 0) == 0 && eq != std::string::npos) return {a.substr(0, eq), a.substr(eq + 1)};
-  return {a, std::nullopt};
-}
-
-std::string suggest_option(const std::string& opt, std::initializer_list<const char*> known) {
-  std::string best;
-  std::size_t best_d = 4;
-  for (const char* k : known) {
-    const std::size_t d = cli::edit_distance(opt, k);
-    if (d < best_d) {
-      best_d = d;
-      best = k;
-    }
-  }
-  return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
 }
 
 std::uint64_t parse_seed(const std::string& s) {
@@ -129,7 +92,7 @@ std::uint64_t parse_seed(const std::string& s) {
 }
 
 int parse_positive_int(const std::string& s, const char* what) {
-  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos)
+  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 6)
     usage_error(std::string(what) + " expects a positive integer, got '" + s + "'");
   const long v = std::strtol(s.c_str(), nullptr, 10);
   if (v < 1 || v > 4096) usage_error(std::string(what) + " must be between 1 and 4096, got " + s);
@@ -144,91 +107,36 @@ std::string default_csv_path(const std::string& scenario) {
   return scenario + ".csv";
 }
 
-bool same_file(const std::string& a, const std::string& b) {
-  struct stat sa {}, sb {};
-  if (::stat(a.c_str(), &sa) != 0 || ::stat(b.c_str(), &sb) != 0) return a == b;
-  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
-}
-
-bool is_file(const std::string& p) {
+//! The scenario's identity before reading it ("-": standard input), for the clash check.
+io::FileId input_id(const std::string& path) {
   struct stat st {};
-  return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+  const int rc = path == "-" ? ::fstat(0, &st) : ::stat(path.c_str(), &st);
+  return rc == 0 ? io::FileId::of(st) : io::FileId{};
 }
 
-std::string executable_dir() {
-  char buf[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  buf[n] = '\0';
-  std::string p(buf);
-  const auto slash = p.find_last_of('/');
-  return slash == std::string::npos ? "." : p.substr(0, slash);
+//! True when the scenario is a stream (standard input, a FIFO, a device): no default output.
+bool scenario_is_stream(const std::string& path) {
+  if (path == "-" || path == "/dev/stdin" || path == "/proc/self/fd/0" || path == "/dev/fd/0") return true;
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
 }
 
-//! The plot script: $SBMPO_PLOT_SCRIPT, the source tree, the install prefix, or beside the
-//! executable's ../share.
-std::string find_plot_script() {
-  std::vector<std::string> candidates;
-  if (const char* env = std::getenv("SBMPO_PLOT_SCRIPT")) candidates.emplace_back(env);
-#ifdef SBMPO_SOURCE_DIR
-  candidates.emplace_back(std::string(SBMPO_SOURCE_DIR) + "/scripts/plot_trajectory.py");
-#endif
-#ifdef SBMPO_INSTALL_DATADIR
-  candidates.emplace_back(std::string(SBMPO_INSTALL_DATADIR) + "/scripts/plot_trajectory.py");
-#endif
-  candidates.push_back(executable_dir() + "/../share/sbmpo/scripts/plot_trajectory.py");
-  for (const std::string& c : candidates)
-    if (is_file(c)) return c;
-  return {};
+//! Load-time budget: what loading took comes off planner.time_budget_s (0 stays "none").
+void charge_load_time(sc::Problem& p, Clock::time_point start) {
+  if (!(p.planner.time_budget_s > 0.0)) return;
+  const double used = std::chrono::duration<double>(Clock::now() - start).count();
+  p.planner.time_budget_s = std::max(p.planner.time_budget_s - used, 1e-6);
 }
 
-//! Run argv without a shell; returns the exit status, or -1 if it could not be started.
-int run_process(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (::posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-}
-
-//! Draw `plot_path` from the CSV through scripts/plot_trajectory.py. Throws OutputError.
-void make_plot(const cli::Scenario& s, const std::string& csv_path, const std::string& plot_path) {
-  const std::string script = find_plot_script();
-  if (script.empty())
-    throw cli::OutputError("cannot draw '" + plot_path +
-                           "': scripts/plot_trajectory.py not found (set SBMPO_PLOT_SCRIPT)");
-  const char* py_env = std::getenv("SBMPO_PYTHON");
-  const std::string python = py_env ? py_env : "/usr/bin/python3";
-  const std::string scene = cli::make_temp_beside(plot_path + ".scene");
-  std::string tmp;
-  try {
-    {
-      std::ofstream os(scene);
-      cli::write_scene_json(os, s);
-      if (!os) throw cli::OutputError("cannot write the plot's scene file '" + scene + "'");
-    }
-    tmp = cli::make_temp_beside(plot_path);
-    std::string fmt = "png";
-    const auto dot = plot_path.find_last_of('.');
-    if (dot != std::string::npos && plot_path.find('/', dot) == std::string::npos)
-      fmt = plot_path.substr(dot + 1);
-    const int rc = run_process({python, script, "--csv", csv_path, "--scene", scene, "--out", tmp,
-                                "--format", fmt, "--title", s.name});
-    ::unlink(scene.c_str());
-    if (rc != 0)
-      throw cli::OutputError("cannot draw '" + plot_path + "': " + python + " " + script +
-                             (rc < 0 ? " could not be started" : " failed with status " + std::to_string(rc)));
-    cli::commit_temp(tmp, plot_path);
-  } catch (...) {
-    ::unlink(scene.c_str());
-    if (!tmp.empty()) ::unlink(tmp.c_str());
-    throw;
-  }
+//! What the library's facade does not fly yet, said once per scenario (not an error).
+std::vector<std::string> notes_for(const io::LoadedScenario& s) {
+  std::vector<std::string> notes;
+  if (s.problem.dynamics.model != sc::DynamicsChoice::Model::FreeSpace)
+    notes.push_back(s.file + ": dynamics: parsed and reported, but this planner version integrates free space");
+  if (s.problem.approach.enabled)
+    notes.push_back(s.file + ": approach: parsed and validated, but this planner version does not enforce the rules");
+  if (s.closed_loop) notes.push_back(s.file + ": closed_loop: parsed and validated; the closed-loop simulator is not part of this version");
+  return notes;
 }
 
 //! Progress line on stderr: only on a terminal, only once the plan has run 0.5 s, at most
@@ -237,17 +145,8 @@ class ProgressLine {
  public:
   explicit ProgressLine(bool enabled) : enabled_(enabled) {}
   ~ProgressLine() { finish(); }
-  cli::ProgressFn fn() {
-    if (!enabled_) return {};
-    return [this](const cli::ProgressInfo& p) {
-      if (p.elapsed_s < 0.5 || p.elapsed_s - last_ < 0.1) return;
-      last_ = p.elapsed_s;
-      std::fprintf(stderr, "\r\033[Ksbmpo-plan: %lld iterations, %lld nodes, best h %.3f, %.1f s",
-                   static_cast<long long>(p.iterations), static_cast<long long>(p.nodes),
-                   p.best_heuristic, p.elapsed_s);
-      std::fflush(stderr);
-      shown_ = true;
-    };
+  void attach(Planner& p) {
+    if (enabled_) p.set_progress_callback(&ProgressLine::trampoline, this, 256);
   }
   void finish() {
     if (shown_) {
@@ -258,121 +157,195 @@ class ProgressLine {
   }
 
  private:
+  static void trampoline(const sbmpo::Progress& p, void* user) {
+    auto* self = static_cast<ProgressLine*>(user);
+    if (p.elapsed_s < 0.5 || p.elapsed_s - self->last_ < 0.1) return;
+    self->last_ = p.elapsed_s;
+    std::fprintf(stderr, "\r\033[Ksbmpo-plan: %lld iterations, %lld nodes, best h %.3f, %.1f s",
+                 static_cast<long long>(p.iterations), static_cast<long long>(p.nodes), p.best_heuristic,
+                 p.elapsed_s);
+    std::fflush(stderr);
+    self->shown_ = true;
+  }
   bool enabled_;
   bool shown_ = false;
   double last_ = -1.0;
 };
 
-cli::SummaryInfo make_summary(const cli::Scenario& s, const cli::PlanOutcome& o) {
-  cli::SummaryInfo i;
-  i.scenario_file = s.file;
-  i.name = s.name;
-  i.status = o.status;
-  i.solved = o.solved;
-  i.objective = cli::to_string(s.planner.objective);
-  i.cost = o.cost;
-  i.iterations = o.iterations;
-  i.nodes = o.nodes;
-  i.planning_time_s = o.planning_time_s;
-  i.seed = s.planner.seed;
-  i.waypoints = o.trajectory.states.size();
-  i.metrics = cli::compute_metrics(o.trajectory, s);
-  return i;
+//! One scenario through the planner: configure `planner` (reused across scenarios) and plan.
+struct PlanRun {
+  enum class Kind { Planned, Invalid, OutOfMemory } kind = Kind::Planned;
+  std::string error;  //!< Invalid / OutOfMemory: the one-line message
+  io::PlanSummary summary;
+  const Planner::ResultType* result = nullptr;  //!< Planned: owned by the planner
+};
+
+PlanRun plan_scenario(Planner& planner, io::LoadedScenario& s, Clock::time_point load_start,
+                      ProgressLine* progress) {
+  PlanRun run;
+  try {
+    sbmpo::app::check_endpoints(s);
+  } catch (const io::ScenarioError& e) {
+    run.kind = PlanRun::Kind::Invalid;
+    run.error = e.what();
+    return run;
+  }
+  charge_load_time(s.problem, load_start);
+  try {
+    sbmpo::app::Environment env;
+    if (const sc::ProblemError e = sbmpo::app::build_environment(s.problem, env)) {
+      run.kind = PlanRun::Kind::Invalid;
+      run.error = io::ScenarioError::format(s.file, e.field, e.message);
+      return run;
+    }
+    if (const sc::ProblemError e = planner.configure(s.problem, std::move(env))) {
+      run.kind = PlanRun::Kind::Invalid;
+      run.error = io::ScenarioError::format(s.file, e.field, e.message);
+      return run;
+    }
+  } catch (const std::bad_alloc&) {
+    run.kind = PlanRun::Kind::OutOfMemory;
+    run.error = s.file + ": planner.max_nodes: out of memory allocating the planner for " +
+                std::to_string(s.problem.planner.max_nodes) + " nodes; lower planner.max_nodes";
+    return run;
+  }
+  if (progress != nullptr) progress->attach(planner);
+  const auto& r = planner.plan();
+  if (progress != nullptr) progress->finish();
+  run.result = &r;
+  if (r.status == sbmpo::Status::InvalidStart) {
+    run.kind = PlanRun::Kind::Invalid;
+    run.error = io::ScenarioError::format(
+        s.file, "start", "the start state is not valid: the chaser's box at the start attitude is within clearance_m (" +
+                             io::detail::yaml::num(s.problem.planner.clearance_m) + " m) of an obstacle");
+    return run;
+  }
+  if (r.status == sbmpo::Status::InvalidParameters) {
+    run.kind = PlanRun::Kind::Invalid;
+    run.error = io::ScenarioError::format(s.file, "planner", std::string("the planner rejects parameter '") +
+                                                                 (r.invalid_parameter ? r.invalid_parameter : "?") + "'");
+    return run;
+  }
+  io::PlanSummary& sum = run.summary;
+  sum.scenario_file = s.file;
+  sum.name = s.problem.name;
+  sum.status = sbmpo::to_string(r.status);
+  sum.solved = r.solved();
+  sum.objective = s.problem.planner.objective;
+  sum.dynamics = s.problem.dynamics;
+  sum.cost = r.cost;
+  sum.iterations = r.iterations;
+  sum.nodes = r.nodes;
+  sum.planning_time_s = r.planning_time_s;
+  sum.seed = s.problem.planner.seed;
+  sum.waypoints = r.states.size();
+  sum.metrics = planner.metrics(r);
+  return run;
+}
+
+std::vector<std::pair<io::RunFile, io::FileId>> mesh_inputs(const io::LoadedScenario& s) {
+  std::vector<std::pair<io::RunFile, io::FileId>> in;
+  for (const io::MeshInput& m : s.meshes) in.push_back({{"the mesh", m.path + "' (" + m.key_path + ")"}, m.id});
+  return in;
 }
 
 // ---- single scenario ---------------------------------------------------------------------------
 
-int run_single(const std::vector<std::string>& args) {
-  std::string scenario_path, out, summary, plot;
+struct SingleArgs {
+  std::string scenario, out, summary, plot;
   bool partial = false, quiet = false;
   std::optional<std::uint64_t> seed;
-  for (std::size_t k = 0; k < args.size(); ++k) {
-    const Arg a = split_arg(args[k]);
-    auto value = [&](const char* name) -> std::string {
-      if (a.inline_value) return *a.inline_value;
-      if (k + 1 >= args.size()) usage_error(std::string(name) + " needs a value");
-      return args[++k];
-    };
-    if (a.key == "--out") out = value("--out");
-    else if (a.key == "--summary") summary = value("--summary");
-    else if (a.key == "--plot") plot = value("--plot");
-    else if (a.key == "--seed") seed = parse_seed(value("--seed"));
-    else if (a.key == "--partial" && !a.inline_value) partial = true;
-    else if (a.key == "--quiet" && !a.inline_value) quiet = true;
-    else if (a.key.size() > 1 && a.key[0] == '-')
-      usage_error("unknown option '" + a.key + "'" +
-                  suggest_option(a.key, {"--out", "--summary", "--plot", "--partial", "--quiet",
-                                         "--seed", "--help", "--version"}));
-    else if (scenario_path.empty()) scenario_path = a.key;
-    else usage_error("more than one scenario given ('" + scenario_path + "', '" + a.key +
-                     "'); use 'sbmpo-plan batch' for several");
-  }
-  if (scenario_path.empty()) usage_error("no scenario file given");
-  if (out.empty()) out = default_csv_path(scenario_path);
-  for (const std::string* p : {&out, &summary, &plot}) {
-    if (p->empty()) continue;
-    if (same_file(*p, scenario_path)) usage_error("output '" + *p + "' would overwrite the scenario");
-  }
-  if (out == summary || (!plot.empty() && (plot == out || plot == summary)))
-    usage_error("--out, --summary and --plot must name different files");
+};
 
-  // No stale output survives this run, whatever happens next (see the file comment).
-  for (const std::string* p : {&out, &summary, &plot}) {
-    std::string err;
-    if (!p->empty() && !cli::remove_stale(*p, &err)) {
-      std::cerr << "sbmpo-plan: " << err << "\n";
-      return kExitInvalid;
+int run_single(const SingleArgs& a) {
+  const Clock::time_point start = Clock::now();
+  std::string out = a.out;
+  if (out.empty()) {
+    if (scenario_is_stream(a.scenario))
+      usage_error("the scenario '" + a.scenario +
+                  "' is read from a stream: give --out F.csv (or --out - for standard output)");
+    out = default_csv_path(a.scenario);
+  }
+  // Every output path is checked before anything is read or planned.
+  io::OutputTarget t_out, t_summary, t_plot;
+  std::vector<std::pair<io::RunFile, const io::OutputTarget*>> outputs;
+  const auto prepare = [&](const std::string& role, const std::string& path, io::OutputTarget& t) {
+    if (path.empty()) return;
+    const std::string err = io::prepare_output(path, t);
+    if (!err.empty()) {
+      say("sbmpo-plan: " + err);
+      std::exit(kExitInvalid);
     }
-  }
+    outputs.push_back({{role, path}, &t});
+  };
+  prepare("--out", out, t_out);
+  prepare("--summary", a.summary, t_summary);
+  prepare("--plot", a.plot, t_plot);
+  std::vector<std::pair<io::RunFile, io::FileId>> inputs = {{{"the scenario", a.scenario}, input_id(a.scenario)}};
+  if (const std::string clash = io::find_clash(outputs, inputs); !clash.empty()) usage_error(clash);
 
-  cli::Scenario s;
+  io::LoadedScenario s;
   try {
-    s = cli::load_scenario(scenario_path, cli::parse_options());
-  } catch (const cli::ScenarioError& e) {
-    std::cerr << e.what() << "\n";
+    s = io::read_scenario(a.scenario);
+  } catch (const io::ScenarioError& e) {
+    say(e.what());
     return kExitInvalid;
   }
-  if (seed) s.planner.seed = *seed;
+  // The meshes are inputs too.
+  if (const std::string clash = io::find_clash(outputs, mesh_inputs(s)); !clash.empty()) usage_error(clash);
+  if (a.seed) s.problem.planner.seed = *a.seed;
+  if (!a.quiet)
+    for (const std::string& n : notes_for(s)) say("sbmpo-plan: note: " + n);
 
-  cli::PlanOutcome o;
-  {
-    ProgressLine progress(!quiet && ::isatty(2));
-    o = cli::run_plan(s, progress.fn());
-  }
-  if (o.invalid_input) {
-    std::cerr << cli::ScenarioError(s.file, o.error_key_path, o.error_message).what() << "\n";
+  Planner planner;
+  ProgressLine progress(!a.quiet && ::isatty(2));
+  const PlanRun run = plan_scenario(planner, s, start, &progress);
+  if (run.kind != PlanRun::Kind::Planned) {
+    say(run.kind == PlanRun::Kind::OutOfMemory ? "sbmpo-plan: " + run.error : run.error);
     return kExitInvalid;
   }
-  const cli::SummaryInfo info = make_summary(s, o);
-  std::cout << cli::human_summary(info) << std::endl;
+  const auto& r = *run.result;
+  // The human summary goes to stderr when an output is standard output.
+  const bool stdout_taken = std::any_of(outputs.begin(), outputs.end(), [](const auto& o) {
+    return o.second->mode == io::OutputMode::Descriptor && o.second->descriptor == 1;
+  });
+  (stdout_taken ? std::cerr : std::cout) << io::human_summary(run.summary) << std::endl;
 
-  try {
-    const bool write_path = o.solved || partial;
-    if (write_path)
-      cli::write_file_atomically(out, [&](std::ostream& os) { cli::write_trajectory_csv(os, o.trajectory); });
-    if (!summary.empty())
-      cli::write_file_atomically(summary, [&](std::ostream& os) { cli::write_summary_json(os, info); });
-    if (write_path && !plot.empty()) make_plot(s, out, plot);
-    if (!write_path && !quiet)
-      std::cerr << "sbmpo-plan: no trajectory written (use --partial for the best partial path)\n";
-  } catch (const cli::OutputError& e) {
-    std::cerr << "sbmpo-plan: " << e.what() << "\n";
+  const bool write_path = run.summary.solved || a.partial;
+  std::string csv_text;
+  if (write_path || !a.plot.empty()) {
+    std::ostringstream os;
+    io::write_trajectory_csv(os, r);
+    csv_text = os.str();
+  }
+  std::string err;
+  if (write_path) err = io::write_output(t_out, csv_text);
+  if (err.empty() && !a.summary.empty()) err = io::write_output(t_summary, io::json_text(io::summary_json(run.summary)));
+  if (err.empty() && write_path && !a.plot.empty()) {
+    std::vector<std::string> mesh_paths;
+    for (const io::MeshInput& m : s.meshes) mesh_paths.push_back(m.path);
+    err = sbmpo::app::draw_plot(t_plot, csv_text, io::scene_json(s.problem, r, mesh_paths), s.problem.name);
+  }
+  if (!err.empty()) {
+    say("sbmpo-plan: " + err);
     return kExitInvalid;
   }
-  return o.solved ? kExitSolved : kExitNoSolution;
+  if (!write_path && !a.quiet) say("sbmpo-plan: no trajectory written (use --partial for the best partial path)");
+  return run.summary.solved ? kExitSolved : kExitNoSolution;
 }
 
 // ---- batch -------------------------------------------------------------------------------------
 
-struct BatchRow {
-  std::string file, name, status, error;
-  bool solved = false, invalid = false;
-  cli::TrajectoryMetrics metrics;
-  double planning_time_s = 0.0;
-  std::int64_t iterations = 0, nodes = 0;
+struct BatchArgs {
+  std::vector<std::string> files;
+  std::string out;
+  int jobs = 1, shard_k = 0, shard_n = 1;
+  bool quiet = false;
+  std::optional<std::uint64_t> seed;
 };
 
-std::string csv_field(const std::string& s) {
+std::string csv_field(const std::string& raw) {
+  const std::string s = io::terminal_safe(raw);
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string q = "\"";
   for (char c : s) {
@@ -388,172 +361,257 @@ std::string csv_num(double v) {
   return buf;
 }
 
-BatchRow plan_one(const std::string& path, const std::optional<std::uint64_t>& seed) {
+const char* const kBatchHeader =
+    "scenario,name,status,path_length_m,duration_s,delta_v_mps,planning_time_s,iterations,nodes,error\n";
+
+struct BatchRow {
+  std::string line;   //!< the CSV row, newline included
+  std::string error;  //!< printed on stderr when the row is written
+  bool solved = false, invalid = false, oom = false;
+};
+
+BatchRow batch_row(const std::string& path, const std::string& name, const std::string& status,
+                   const io::PlanSummary* sum, const std::string& error) {
   BatchRow row;
-  row.file = path;
-  try {
-    cli::Scenario s = cli::load_scenario(path, cli::parse_options());
-    if (seed) s.planner.seed = *seed;
-    row.name = s.name;
-    const cli::PlanOutcome o = cli::run_plan(s);
-    row.status = o.status;
-    row.solved = o.solved;
-    row.iterations = o.iterations;
-    row.nodes = o.nodes;
-    row.planning_time_s = o.planning_time_s;
-    if (o.invalid_input) {
-      row.invalid = true;
-      row.status = "invalid";
-      row.error = cli::ScenarioError(s.file, o.error_key_path, o.error_message).what();
-    } else {
-      row.metrics = cli::compute_metrics(o.trajectory, s);
-    }
-  } catch (const cli::ScenarioError& e) {
-    row.invalid = true;
-    row.status = "invalid";
-    row.error = e.what();
-  } catch (const std::bad_alloc&) {
-    row.invalid = true;
-    row.status = "invalid";
-    row.error = path + ": planner.max_nodes: out of memory for the node pool";
-  } catch (const std::exception& e) {
-    row.invalid = true;
-    row.status = "invalid";
-    row.error = path + ": " + e.what();
-  }
+  const sc::TrajectoryMetrics m = sum ? sum->metrics : sc::TrajectoryMetrics{};
+  row.line = csv_field(path) + ',' + csv_field(name) + ',' + csv_field(status) + ',' + csv_num(m.path_length_m) +
+             ',' + csv_num(m.duration_s) + ',' + csv_num(m.delta_v_mps) + ',' +
+             csv_num(sum ? sum->planning_time_s : 0.0) + ',' + std::to_string(sum ? sum->iterations : 0) + ',' +
+             std::to_string(sum ? sum->nodes : 0) + ',' + csv_field(error) + '\n';
+  row.error = error;
   return row;
 }
 
-int run_batch(const std::vector<std::string>& args) {
-  std::vector<std::string> files;
-  std::string out;
-  int jobs = 1, shard_k = 0, shard_n = 1;
-  bool quiet = false;
-  std::optional<std::uint64_t> seed;
-  for (std::size_t k = 0; k < args.size(); ++k) {
-    const Arg a = split_arg(args[k]);
-    auto value = [&](const char* name) -> std::string {
-      if (a.inline_value) return *a.inline_value;
-      if (k + 1 >= args.size()) usage_error(std::string(name) + " needs a value");
-      return args[++k];
-    };
-    if (a.key == "--jobs") jobs = parse_positive_int(value("--jobs"), "--jobs");
-    else if (a.key == "--out") out = value("--out");
-    else if (a.key == "--seed") seed = parse_seed(value("--seed"));
-    else if (a.key == "--quiet" && !a.inline_value) quiet = true;
-    else if (a.key == "--shard") {
-      const std::string v = value("--shard");
-      const auto slash = v.find('/');
-      if (slash == std::string::npos) usage_error("--shard expects K/N, got '" + v + "'");
-      const std::string ks = v.substr(0, slash), ns = v.substr(slash + 1);
-      if (ks.empty() || ks.find_first_not_of("0123456789") != std::string::npos)
-        usage_error("--shard expects K/N with 0 <= K < N, got '" + v + "'");
-      shard_n = parse_positive_int(ns, "--shard N");
-      shard_k = static_cast<int>(std::strtol(ks.c_str(), nullptr, 10));
-      if (ks.size() > 6 || shard_k >= shard_n)
-        usage_error("--shard expects K/N with 0 <= K < N, got '" + v + "'");
-    } else if (a.key.size() > 1 && a.key[0] == '-')
-      usage_error("unknown batch option '" + a.key + "'" +
-                  suggest_option(a.key, {"--jobs", "--shard", "--out", "--quiet", "--seed"}));
-    else files.push_back(a.key);
+BatchRow plan_batch_one(Planner& planner, const std::string& path, const BatchArgs& a,
+                        const std::vector<std::pair<io::RunFile, const io::OutputTarget*>>& outputs) {
+  const Clock::time_point start = Clock::now();
+  try {
+    io::LoadedScenario s;
+    try {
+      s = io::read_scenario(path);
+    } catch (const io::ScenarioError& e) {
+      BatchRow row = batch_row(path, "", "invalid", nullptr, e.what());
+      row.invalid = true;
+      return row;
+    }
+    if (const std::string clash = io::find_clash(outputs, mesh_inputs(s)); !clash.empty()) {
+      BatchRow row = batch_row(path, s.problem.name, "invalid", nullptr, path + ": " + clash);
+      row.invalid = true;
+      return row;
+    }
+    if (a.seed) s.problem.planner.seed = *a.seed;
+    const PlanRun run = plan_scenario(planner, s, start, nullptr);
+    if (run.kind == PlanRun::Kind::Invalid) {
+      BatchRow row = batch_row(path, s.problem.name, "invalid", nullptr, run.error);
+      row.invalid = true;
+      return row;
+    }
+    if (run.kind == PlanRun::Kind::OutOfMemory) {
+      BatchRow row = batch_row(path, s.problem.name, "out_of_memory", nullptr, run.error);
+      row.oom = true;
+      return row;
+    }
+    BatchRow row = batch_row(path, s.problem.name, run.summary.status, &run.summary, "");
+    row.solved = run.summary.solved;
+    return row;
+  } catch (const std::bad_alloc&) {
+    BatchRow row = batch_row(path, "", "out_of_memory", nullptr, path + ": out of memory");
+    row.oom = true;
+    return row;
   }
-  if (files.empty()) usage_error("batch: no scenario files given");
-  for (const std::string& f : files)
-    if (!out.empty() && same_file(out, f)) usage_error("output '" + out + "' would overwrite a scenario");
-  if (!out.empty()) {
-    std::string err;
-    if (!cli::remove_stale(out, &err)) {
-      std::cerr << "sbmpo-plan: " << err << "\n";
-      return kExitInvalid;
+}
+
+//! Rows leave in input order as soon as every earlier row is done: a row that finishes early
+//! waits in memory for the ones before it.
+class RowSink {
+ public:
+  RowSink(io::OutputWriter& w, std::size_t n, bool show_progress) : w_(w), rows_(n), show_(show_progress) {}
+  void put(std::size_t i, BatchRow row) {
+    const std::lock_guard<std::mutex> lock(m_);
+    rows_[i] = std::move(row);
+    ++done_;
+    while (next_ < rows_.size() && rows_[next_]) {
+      BatchRow& r = *rows_[next_];
+      if (error_.empty()) error_ = w_.write(r.line);
+      if (show_) std::fputs("\r\033[K", stderr);
+      if (!r.error.empty()) say(r.error);
+      invalid_ = invalid_ || r.invalid || r.oom;
+      all_solved_ = all_solved_ && r.solved;
+      r.line.clear();
+      ++next_;
+    }
+    if (show_) {
+      std::fprintf(stderr, "\r\033[Ksbmpo-plan batch: %zu/%zu done", done_, rows_.size());
+      std::fflush(stderr);
     }
   }
+  const std::string& error() const { return error_; }
+  bool invalid() const { return invalid_; }
+  bool all_solved() const { return all_solved_; }
+
+ private:
+  io::OutputWriter& w_;
+  std::mutex m_;
+  std::vector<std::optional<BatchRow>> rows_;
+  std::size_t next_ = 0, done_ = 0;
+  bool show_;
+  std::string error_;
+  bool invalid_ = false, all_solved_ = true;
+};
+
+int run_batch(const BatchArgs& a) {
+  if (a.files.empty()) usage_error("batch: no scenario files given");
+  io::OutputTarget target;
+  const std::string err = io::prepare_output(a.out.empty() ? "-" : a.out, target);
+  if (!err.empty()) {
+    say("sbmpo-plan: " + err);
+    return kExitInvalid;
+  }
+  const std::vector<std::pair<io::RunFile, const io::OutputTarget*>> outputs = {{{"--out", a.out.empty() ? "-" : a.out}, &target}};
+  std::vector<std::pair<io::RunFile, io::FileId>> inputs;
+  for (const std::string& f : a.files) inputs.push_back({{"the scenario", f}, input_id(f)});
+  if (const std::string clash = io::find_clash(outputs, inputs); !clash.empty()) usage_error(clash);
 
   std::vector<std::string> mine;
-  for (std::size_t i = static_cast<std::size_t>(shard_k); i < files.size();
-       i += static_cast<std::size_t>(shard_n))
-    mine.push_back(files[i]);
+  for (std::size_t i = static_cast<std::size_t>(a.shard_k); i < a.files.size(); i += static_cast<std::size_t>(a.shard_n))
+    mine.push_back(a.files[i]);
 
-  std::vector<BatchRow> rows(mine.size());
-  std::atomic<std::size_t> next{0}, done{0};
-  std::mutex io;
-  const bool show = !quiet && ::isatty(2);
+  io::OutputWriter writer;
+  // A signal keeps the rows finished so far (renamed into place) instead of discarding them.
+  std::string werr = writer.open(target, /*keep_on_signal=*/true);
+  if (werr.empty()) werr = writer.write(kBatchHeader);
+  if (!werr.empty()) {
+    say("sbmpo-plan: " + werr);
+    return kExitInvalid;
+  }
+  RowSink sink(writer, mine.size(), !a.quiet && ::isatty(2));
+  std::atomic<std::size_t> next{0};
   auto worker = [&]() {
+    Planner planner;  // one per thread, reconfigured for each scenario
     for (;;) {
       const std::size_t i = next.fetch_add(1);
       if (i >= mine.size()) return;
-      rows[i] = plan_one(mine[i], seed);
-      const std::size_t d = ++done;
-      if (show) {
-        const std::lock_guard<std::mutex> lock(io);
-        std::fprintf(stderr, "\r\033[Ksbmpo-plan batch: %zu/%zu done", d, mine.size());
-        std::fflush(stderr);
-      }
+      sink.put(i, plan_batch_one(planner, mine[i], a, outputs));
     }
   };
-  const int n_threads = std::max(1, std::min<int>(jobs, static_cast<int>(mine.size())));
+  const int n_threads = std::max(1, std::min<int>(a.jobs, static_cast<int>(mine.size())));
   std::vector<std::thread> pool;
   for (int t = 1; t < n_threads; ++t) pool.emplace_back(worker);
   worker();
   for (std::thread& t : pool) t.join();
-  if (show) std::fputs("\r\033[K", stderr);
+  if (!a.quiet && ::isatty(2)) std::fputs("\r\033[K", stderr);
+  std::string cerr_text = sink.error();
+  if (cerr_text.empty()) cerr_text = writer.commit();
+  if (!cerr_text.empty()) {
+    say("sbmpo-plan: " + cerr_text);
+    return kExitInvalid;
+  }
+  if (sink.invalid()) return kExitInvalid;
+  return sink.all_solved() ? kExitSolved : kExitNoSolution;
+}
 
-  bool any_invalid = false, all_solved = true;
-  auto fill = [&](std::ostream& os) {
-    os << "scenario,name,status,path_length_m,duration_s,delta_v_mps,planning_time_s,iterations,"
-          "nodes,error\n";
-    for (const BatchRow& r : rows) {
-      os << csv_field(r.file) << ',' << csv_field(r.name) << ',' << csv_field(r.status) << ','
-         << csv_num(r.metrics.path_length_m) << ',' << csv_num(r.metrics.duration_s) << ','
-         << csv_num(r.metrics.delta_v_mps) << ',' << csv_num(r.planning_time_s) << ','
-         << r.iterations << ',' << r.nodes << ',' << csv_field(r.error) << '\n';
-    }
-  };
-  for (const BatchRow& r : rows) {
-    any_invalid = any_invalid || r.invalid;
-    all_solved = all_solved && r.solved;
-    if (r.invalid) std::cerr << r.error << "\n";
-  }
-  if (out.empty()) {
-    fill(std::cout);
-    std::cout.flush();
-  } else {
-    try {
-      cli::write_file_atomically(out, fill);
-    } catch (const cli::OutputError& e) {
-      std::cerr << "sbmpo-plan: " << e.what() << "\n";
-      return kExitInvalid;
+//! The first unknown option among CLI11's leftovers, with a did-you-mean from `known`.
+void reject_extras(const std::vector<std::string>& extras, const std::vector<std::string>& known,
+                   const std::string& context) {
+  for (const std::string& e : extras) {
+    if (e.size() > 1 && e[0] == '-') {
+      const std::string key = e.substr(0, e.find('='));
+      const std::string best = io::closest_match(key, known);
+      usage_error("unknown " + context + "option '" + key + "'" +
+                  (best.empty() ? std::string() : " (did you mean '" + best + "'?)"));
     }
   }
-  if (any_invalid) return kExitInvalid;
-  return all_solved ? kExitSolved : kExitNoSolution;
+}
+
+int run_main(int argc, char** argv) {
+  io::install_signal_cleanup();
+  CLI::App app{std::string(kUsage) + "\nPlan a 6-DOF spacecraft rendezvous with Sampling-Based Model Predictive "
+                                     "Optimization (Francis et al., AIAA GNC 2013).",
+               "sbmpo-plan"};
+  app.footer(kFooter);
+  app.allow_extras();
+  app.set_version_flag("--version", std::string("sbmpo-plan ") + sbmpo::version_string);
+  SingleArgs single;
+  std::string seed_text;
+  app.add_option("scenario", single.scenario, "scenario YAML file ('-': standard input)");
+  app.add_option("--out", single.out,
+                 "trajectory CSV (default: the scenario's name with .csv, beside it); header "
+                 "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,ux,uy,uz,taux,tauy,tauz (SI; q body->target, "
+                 "scalar first; omega, u, tau in the body frame; row i's control is held over [t_i, t_i+1))")
+      ->type_name("F.csv");
+  app.add_option("--summary", single.summary, "JSON summary (written on exit 0 and 1)")->type_name("F.json");
+  app.add_option("--plot", single.plot, "draw the path and the profiles (needs python3 with matplotlib)")
+      ->type_name("F.png");
+  app.add_flag("--partial", single.partial, "on no solution, still write the best partial path (CSV and plot)");
+  app.add_flag("--quiet", single.quiet, "no progress line or notes on stderr");
+  app.add_option("--seed", seed_text, "override planner.seed")->type_name("N");
+
+  BatchArgs batch;
+  std::string jobs_text, shard_text, batch_seed_text;
+  CLI::App* b = app.add_subcommand("batch", "plan many scenarios: one CSV row per scenario, in input order");
+  b->allow_extras();
+  b->add_option("scenarios", batch.files, "scenario YAML files");
+  b->add_option("--jobs", jobs_text, "plan N scenarios at a time, one planner per thread (default 1)")->type_name("N");
+  b->add_option("--shard", shard_text,
+                "take scenarios K, K+N, K+2N, ... (K from 0), e.g. --shard "
+                "$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT")
+      ->type_name("K/N");
+  b->add_option("--out", batch.out, "results CSV (default: standard output)")->type_name("F.csv");
+  b->add_flag("--quiet", batch.quiet, "no progress line on stderr");
+  b->add_option("--seed", batch_seed_text, "override planner.seed of every scenario")->type_name("N");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    usage_error(e.what());
+  }
+  if (b->parsed()) {
+    reject_extras(b->remaining(), {"--jobs", "--shard", "--out", "--quiet", "--seed", "--help"}, "batch ");
+    for (const std::string& e : b->remaining()) batch.files.push_back(e);
+    if (!jobs_text.empty()) batch.jobs = parse_positive_int(jobs_text, "--jobs");
+    if (!batch_seed_text.empty()) batch.seed = parse_seed(batch_seed_text);
+    if (!shard_text.empty()) {
+      const std::string& v = shard_text;
+      const auto slash = v.find('/');
+      if (slash == std::string::npos) usage_error("--shard expects K/N, got '" + v + "'");
+      const std::string ks = v.substr(0, slash), ns = v.substr(slash + 1);
+      if (ks.empty() || ks.size() > 6 || ks.find_first_not_of("0123456789") != std::string::npos)
+        usage_error("--shard expects K/N with 0 <= K < N, got '" + v + "'");
+      batch.shard_n = parse_positive_int(ns, "--shard N");
+      batch.shard_k = static_cast<int>(std::strtol(ks.c_str(), nullptr, 10));
+      if (batch.shard_k >= batch.shard_n) usage_error("--shard expects K/N with 0 <= K < N, got '" + v + "'");
+    }
+    return run_batch(batch);
+  }
+  reject_extras(app.remaining(), {"--out", "--summary", "--plot", "--partial", "--quiet", "--seed", "--help", "--version"}, "");
+  const std::vector<std::string> extra = app.remaining();
+  if (!extra.empty())
+    usage_error("more than one scenario given ('" + single.scenario + "', '" + extra.front() +
+                "'); use 'sbmpo-plan batch' for several");
+  if (single.scenario.empty()) usage_error("no scenario file given");
+  if (!seed_text.empty()) single.seed = parse_seed(seed_text);
+  return run_single(single);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
-    std::vector<std::string> args(argv + 1, argv + argc);
-    for (const std::string& a : args) {
-      if (a == "--help" || a == "-h") {
-        print_help();
-        return kExitSolved;
-      }
-      if (a == "--version") {
-        std::cout << "sbmpo-plan " << sbmpo::version_string << "\n";
-        return kExitSolved;
-      }
-    }
-    if (args.empty()) usage_error("no scenario file given");
-    if (args[0] == "batch") return run_batch({args.begin() + 1, args.end()});
-    return run_single(args);
+    return run_main(argc, argv);
   } catch (const std::bad_alloc&) {
-    std::cerr << "sbmpo-plan: out of memory (lower planner.max_nodes)\n";
+    say("sbmpo-plan: out of memory (lower planner.max_nodes, or plan fewer scenarios at a time)");
     return kExitInvalid;
   } catch (const std::exception& e) {
-    std::cerr << "sbmpo-plan: " << e.what() << "\n";
+    say(std::string("sbmpo-plan: ") + e.what());
     return kExitInvalid;
   } catch (...) {
-    std::cerr << "sbmpo-plan: unexpected error\n";
+    say("sbmpo-plan: unexpected error");
     return kExitInvalid;
   }
 }

@@ -1,0 +1,72 @@
+#pragma once
+//! @file closed_loop.hpp
+//! The `closed_loop:` block of a scenario: the Monte Carlo closed-loop campaign that replans along
+//! the way under dispersed initial conditions, navigation errors and actuator errors. Parsed and
+//! validated now; the simulator that flies it comes later. Every dispersion is a 1-sigma value
+//! of a zero-mean Gaussian, per axis, in the unit its name gives; 0 turns it off.
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+namespace sbmpo::io {
+
+struct ClosedLoopSettings {
+  int runs = 100;                 //!< Monte Carlo runs
+  std::uint64_t seed = 1;         //!< seed of the dispersions
+  double replan_every_s = 60.0;   //!< replanning period along the flown trajectory, s
+  struct Dispersions {
+    double start_position_m = 0.0;               //!< target frame
+    double start_velocity_mps = 0.0;             //!< target frame
+    double start_attitude_deg = 0.0;             //!< small rotation, body axes
+    double start_angular_velocity_deg_s = 0.0;   //!< body axes
+    double navigation_position_m = 0.0;          //!< estimate error, target frame
+    double navigation_velocity_mps = 0.0;
+    double navigation_attitude_deg = 0.0;
+    double navigation_angular_velocity_deg_s = 0.0;
+    double thrust_scale = 0.0;                   //!< relative thrust magnitude error (0.01 = 1 %)
+    double thrust_misalignment_deg = 0.0;        //!< thrust direction error
+    double torque_scale = 0.0;                   //!< relative torque magnitude error
+  } dispersions;
+
+  //! nullptr, or the first unusable key, named as the YAML names it under `closed_loop`.
+  const char* validate() const noexcept {
+    if (runs < 1 || runs > 1000000) return "runs";
+    if (!(replan_every_s > 0.0) || !(replan_every_s <= 1e5)) return "replan_every_s";
+    const Dispersions& d = dispersions;
+    struct Item {
+      double v, max;
+      const char* key;
+    };
+    const Item items[] = {
+        {d.start_position_m, 1e7, "dispersions.start_position_m"},
+        {d.start_velocity_mps, 1e3, "dispersions.start_velocity_mps"},
+        {d.start_attitude_deg, 180.0, "dispersions.start_attitude_deg"},
+        {d.start_angular_velocity_deg_s, 360.0, "dispersions.start_angular_velocity_deg_s"},
+        {d.navigation_position_m, 1e7, "dispersions.navigation_position_m"},
+        {d.navigation_velocity_mps, 1e3, "dispersions.navigation_velocity_mps"},
+        {d.navigation_attitude_deg, 180.0, "dispersions.navigation_attitude_deg"},
+        {d.navigation_angular_velocity_deg_s, 360.0, "dispersions.navigation_angular_velocity_deg_s"},
+        {d.thrust_scale, 1.0, "dispersions.thrust_scale"},
+        {d.thrust_misalignment_deg, 90.0, "dispersions.thrust_misalignment_deg"},
+        {d.torque_scale, 1.0, "dispersions.torque_scale"},
+    };
+    for (const Item& it : items)
+      if (!(it.v >= 0.0) || !(it.v <= it.max)) return it.key;
+    return nullptr;
+  }
+
+  //! The upper bound validate() applies to `key` (for messages).
+  static double limit(const std::string& key) noexcept {
+    if (key == "runs") return 1e6;
+    if (key == "replan_every_s") return 1e5;
+    if (key.find("position_m") != std::string::npos) return 1e7;
+    if (key.find("velocity_mps") != std::string::npos) return 1e3;
+    if (key.find("angular_velocity_deg_s") != std::string::npos) return 360.0;
+    if (key.find("attitude_deg") != std::string::npos) return 180.0;
+    if (key.find("misalignment") != std::string::npos) return 90.0;
+    return 1.0;
+  }
+};
+
+}  // namespace sbmpo::io

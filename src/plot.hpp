@@ -1,0 +1,25 @@
+#pragma once
+//! @file plot.hpp
+//! --plot: scripts/plot_trajectory.py drawn in a child process (no shell), its stderr captured so
+//! that a failure is one line, its output written by the output rules (io/output_files.hpp).
+
+#include <string>
+
+#include "sbmpo/io/output_files.hpp"
+#include "sbmpo/io/scenario_yaml.hpp"
+#include "sbmpo/io/summary_json.hpp"
+
+namespace sbmpo::app {
+
+//! Where --plot finds the script: $SBMPO_PLOT_SCRIPT, the source tree, the install prefix, or
+//! ../share/sbmpo/scripts beside the executable. Empty when none is a regular file.
+std::string find_plot_script();
+
+//! Draw `csv_text` (the trajectory CSV) and `scene` (io::scene_json) into `plot`. The CSV and
+//! the scene go to scratch files beside the plot (or in $TMPDIR when the plot is a device or a
+//! descriptor). Returns "" or one line: "cannot draw 'P': ...", ending with the last line the
+//! script wrote to stderr.
+std::string draw_plot(const io::OutputTarget& plot, const std::string& csv_text, const io::Json& scene,
+                      const std::string& title);
+
+}  // namespace sbmpo::app
