@@ -2,6 +2,7 @@
 // Helpers shared by the CLI tests: a scratch directory, and running sbmpo-plan with its
 // stdout and stderr captured.
 
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -51,6 +52,16 @@ inline std::vector<std::string> list_dir(const std::string& dir) {
     ::closedir(d);
   }
   return names;
+}
+
+//! True when `dir` holds no temporary of sbmpo-plan (".sbmpo-XXXXXX"); names the first found.
+inline bool no_temporaries(const std::string& dir) {
+  for (const std::string& n : list_dir(dir))
+    if (n.rfind(".sbmpo-", 0) == 0) {
+      std::fprintf(stderr, "temporary file left behind: %s/%s\n", dir.c_str(), n.c_str());
+      return false;
+    }
+  return true;
 }
 
 //! A fresh directory under /tmp, removed (with its files) at destruction.

@@ -48,7 +48,7 @@ std::vector<Case> cases() {
        "scenario.yaml: planner.setp_s: unknown key 'setp_s' (did you mean 'step_s'?)"},
       {"unknown_key_no_suggestion", sg + "weather: sunny\n",
        "scenario.yaml: weather: unknown key 'weather' (expected one of: name spacecraft start goal "
-       "obstacles planner)"},
+       "dynamics obstacles approach planner closed_loop)"},
       {"unknown_obstacle_kind", sg + "obstacles:\n  - sphre: {center: [50, 0, 0], radius: 1}\n",
        "scenario.yaml: obstacles[0].sphre: unknown key 'sphre' (did you mean 'sphere'?)"},
       {"duplicate_key", "start:\n  position: [1, 2, 3]\n  position: [1, 2, 3]\ngoal:\n  position: [0, 0, 0]\n",
@@ -117,27 +117,24 @@ std::vector<Case> cases() {
        "goal:\n  position: [0, 0, 0]\n",
        "scenario.yaml: start: give either attitude_euler_deg or attitude_quaternion, not both"},
       {"start_inside_sphere", sg + "obstacles:\n  - sphere: {center: [-20, 10, 4], radius: 2}\n",
-       "scenario.yaml: start.position: the start is inside obstacle obstacles[0].sphere: its centre "
-       "is -1 m from the obstacle's surface, less than half the spacecraft's smallest edge plus "
-       "clearance_m (1 m)"},
+       "scenario.yaml: start.position: the start is inside obstacle obstacles[0].sphere: the chaser's "
+       "box at the start attitude is within clearance_m (0.5 m) of it"},
       {"goal_inside_box", sg + "obstacles:\n  - box: {center: [0, 0, 0], size: [4, 4, 4]}\n",
-       "scenario.yaml: goal.position: the goal is inside obstacle obstacles[0].box: its centre is "
-       "-2 m from the obstacle's surface, so no point within the position tolerance is farther "
-       "than half the spacecraft's smallest edge plus clearance_m (1 m)"},
+       "scenario.yaml: goal.position: the goal is inside obstacle obstacles[0].box: the chaser's box "
+       "at the goal attitude is within clearance_m (0.5 m) of it"},
       {"goal_inside_cylinder",
        sg + "obstacles:\n  - cylinder: {center: [0, 0, 0], radius: 1.5, length: 10, attitude_euler_deg: [0, 90, 0]}\n",
-       "scenario.yaml: goal.position: the goal is inside obstacle obstacles[0].cylinder: its centre "
-       "is -1.5 m from the obstacle's surface, so no point within the position tolerance is farther "
-       "than half the spacecraft's smallest edge plus clearance_m (1 m)"},
+       "scenario.yaml: goal.position: the goal is inside obstacle obstacles[0].cylinder: the chaser's "
+       "box at the goal attitude is within clearance_m (0.5 m) of it"},
       {"mesh_missing", sg + "obstacles:\n  - mesh: {file: meshes/nope.obj, position: [30, 0, 0]}\n",
        "scenario.yaml: obstacles[0].mesh.file: cannot read mesh file './meshes/nope.obj': No such "
        "file or directory"},
       {"mesh_not_a_mesh", sg + "obstacles:\n  - mesh: {file: notes.txt}\n",
        "scenario.yaml: obstacles[0].mesh.file: mesh file 'notes.txt' is not a .stl or .obj file"},
       {"mesh_empty", sg + "obstacles:\n  - mesh: {file: empty.obj}\n",
-       "scenario.yaml: obstacles[0].mesh.file: cannot read mesh file './empty.obj': it is empty or unreadable"},
+       "scenario.yaml: obstacles[0].mesh.file: cannot read mesh file './empty.obj': it is empty"},
       {"mesh_is_directory", sg + "obstacles:\n  - mesh: {file: dir.stl}\n",
-       "scenario.yaml: obstacles[0].mesh.file: cannot read mesh file './dir.stl': it is empty or unreadable"},
+       "scenario.yaml: obstacles[0].mesh.file: cannot read mesh file './dir.stl': it is a directory"},
       {"goal_out_of_reach", sg + "planner:\n  step_s: 1\n  max_iterations: 10\n",
        "scenario.yaml: goal: the goal is out of reach within the planner limits: with at most "
        "0.0173205 m/s^2 it takes at least 50.3019 s, but step_s * min(max_iterations, max_nodes - 1) "
@@ -145,8 +142,8 @@ std::vector<Case> cases() {
       {"start_imminent_collision",
        "start:\n  position: [-20, 0, 0]\n  velocity: [1, 0, 0]\ngoal:\n  position: [20, 20, 0]\n"
        "obstacles:\n  - sphere: {center: [-10, 0, 0], radius: 3}\nplanner: {imminent_collision: true}\n",
-       "scenario.yaml: start.velocity: the start moves toward obstacle obstacles[0].sphere at 1 m/s, "
-       "above the eq. (10) stopping speed 0.455901 m/s: an imminent collision"},
+       "scenario.yaml: start.velocity: the start moves toward obstacle obstacles[0].sphere faster than "
+       "the eq. (10) stopping speed sqrt(2 a d): an imminent collision"},
   };
 }
 
@@ -168,11 +165,11 @@ TEST_P(CliErrors, OneLineExitTwoNoOutput) {
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, c.expected + "\n");
   EXPECT_EQ(r.out, "");
-  EXPECT_FALSE(exists(dir.file("out.csv"))) << "stale trajectory left behind";
-  EXPECT_FALSE(exists(dir.file("summary.json"))) << "stale summary left behind";
+  // Nothing is deleted or replaced unless a plan finished: the earlier outputs are untouched.
+  EXPECT_EQ(clitest::slurp(dir.file("out.csv")), "stale\n") << "earlier trajectory harmed";
+  EXPECT_EQ(clitest::slurp(dir.file("summary.json")), "stale\n") << "earlier summary harmed";
   EXPECT_FALSE(exists(dir.file("plot.png")));
-  for (const std::string& n : list_dir(dir.path))
-    EXPECT_EQ(n.find(".tmp."), std::string::npos) << "temporary file left behind: " << n;
+  EXPECT_TRUE(clitest::no_temporaries(dir.path));
 }
 
 INSTANTIATE_TEST_SUITE_P(AllClasses, CliErrors, ::testing::ValuesIn(cases()),
@@ -184,7 +181,7 @@ TEST(CliErrorsFile, MissingScenarioFile) {
   const auto r = run_plan_exe({"nope.yaml", "--quiet"}, dir.path);
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "nope.yaml: cannot open scenario file: No such file or directory\n");
-  EXPECT_FALSE(exists(dir.file("nope.csv"))) << "the default output beside it must not survive";
+  EXPECT_EQ(clitest::slurp(dir.file("nope.csv")), "stale\n") << "nothing is removed before a plan";
 }
 
 TEST(CliErrorsFile, ScenarioIsADirectory) {

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "cli_test_util.hpp"
-#include "scenario.hpp"
+#include "sbmpo/io/scenario_yaml.hpp"
 
 namespace {
 
@@ -119,11 +119,13 @@ TEST_P(ExampleRoundTrip, ReplayReproducesRowsAndReachesGoal) {
   EXPECT_NE(json.find("\"solved\": true"), std::string::npos);
   EXPECT_NE(r.out.find("solved"), std::string::npos);
 
-  const sbmpo::cli::Scenario s = sbmpo::cli::load_scenario(scenario);
+  const sbmpo::io::LoadedScenario loaded = sbmpo::io::read_scenario(scenario);
+  const sbmpo::spacecraft::Problem& s = loaded.problem;
+  const Eigen::Quaterniond goal_q(s.goal.attitude[0], s.goal.attitude[1], s.goal.attitude[2], s.goal.attitude[3]);
   const std::vector<Row> rows = read_csv(dir.file("out.csv"));
   ASSERT_GE(rows.size(), 1u);
   EXPECT_TRUE(rows.back().u.isZero()) << "last row's control must be zero";
-  EXPECT_LT((rows.front().x - s.start.vector()).norm(), 1e-12) << "row 0 is the start";
+  EXPECT_LT((rows.front().x - s.start).norm(), 1e-12) << "row 0 is the start";
   Vec13 x = rows.front().x;
   double worst_p = 0, worst_v = 0;
   for (std::size_t i = 0; i + 1 < rows.size(); ++i) {
@@ -140,12 +142,12 @@ TEST_P(ExampleRoundTrip, ReplayReproducesRowsAndReachesGoal) {
   EXPECT_LT(worst_p, 1e-4);
   EXPECT_LT(worst_v, 1e-5);
   // The goal, checked on the replayed state.
-  EXPECT_LE((x.head<3>() - s.goal.position_m).norm(), s.tolerance.position_m + 1e-6);
-  EXPECT_LE((x.segment<3>(3) - s.goal.velocity_mps).norm(), s.tolerance.velocity_mps + 1e-6);
+  EXPECT_LE((x.head<3>() - s.goal.position_m).norm(), s.goal.tolerance.position_m + 1e-6);
+  EXPECT_LE((x.segment<3>(3) - s.goal.velocity_mps).norm(), s.goal.tolerance.velocity_mps + 1e-6);
   const Eigen::Quaterniond q(x[6], x[7], x[8], x[9]);
-  EXPECT_LE(q.angularDistance(s.goal.attitude), s.tolerance.attitude_rad + 1e-6);
+  EXPECT_LE(q.angularDistance(goal_q), s.goal.tolerance.attitude_rad + 1e-6);
   EXPECT_LE((x.segment<3>(10) - s.goal.angular_velocity_radps).norm(),
-            s.tolerance.angular_velocity_radps + 1e-6);
+            s.goal.tolerance.angular_velocity_radps + 1e-6);
 
   // A finer, independent replay (16 RK4 sub-steps per row) still ends inside the goal: the
   // planner's own discretisation does not fake the arrival.
@@ -153,12 +155,12 @@ TEST_P(ExampleRoundTrip, ReplayReproducesRowsAndReachesGoal) {
   for (std::size_t i = 0; i + 1 < rows.size(); ++i)
     xf = integrate(xf, rows[i].u, rows[i + 1].t - rows[i].t, s.spacecraft.mass_kg,
                    s.spacecraft.inertia_kgm2, 16);
-  EXPECT_LE((xf.head<3>() - s.goal.position_m).norm(), s.tolerance.position_m);
-  EXPECT_LE((xf.segment<3>(3) - s.goal.velocity_mps).norm(), s.tolerance.velocity_mps);
+  EXPECT_LE((xf.head<3>() - s.goal.position_m).norm(), s.goal.tolerance.position_m);
+  EXPECT_LE((xf.segment<3>(3) - s.goal.velocity_mps).norm(), s.goal.tolerance.velocity_mps);
   const Eigen::Quaterniond qf(xf[6], xf[7], xf[8], xf[9]);
-  EXPECT_LE(qf.angularDistance(s.goal.attitude), s.tolerance.attitude_rad);
+  EXPECT_LE(qf.angularDistance(goal_q), s.goal.tolerance.attitude_rad);
   EXPECT_LE((xf.segment<3>(10) - s.goal.angular_velocity_radps).norm(),
-            s.tolerance.angular_velocity_radps);
+            s.goal.tolerance.angular_velocity_radps);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -176,13 +178,13 @@ INSTANTIATE_TEST_SUITE_P(
       return n;
     });
 
-TEST(CliPartial, NoSolutionRemovesStaleAndPartialWritesPath) {
+TEST(CliPartial, NoSolutionKeepsTheEarlierFileAndPartialWritesPath) {
   ScratchDir dir;
   const std::string scenario = std::string(SBMPO_EXAMPLES_DIR) + "/no-solution.yaml";
-  spit(dir.file("out.csv"), "stale\n");
+  spit(dir.file("out.csv"), "earlier\n");
   auto r = run_plan_exe({scenario, "--out", "out.csv", "--quiet"}, dir.path);
   EXPECT_EQ(r.code, 1);
-  EXPECT_FALSE(exists(dir.file("out.csv"))) << "a failed run must not leave a stale file";
+  EXPECT_EQ(slurp(dir.file("out.csv")), "earlier\n") << "no path without --partial: the earlier file stays";
   r = run_plan_exe({scenario, "--out", "out.csv", "--partial", "--quiet"}, dir.path);
   EXPECT_EQ(r.code, 1);
   ASSERT_TRUE(exists(dir.file("out.csv")));
@@ -243,8 +245,7 @@ TEST(CliPlot, WritesPng) {
   const std::string png = slurp(dir.file("p.png"));
   ASSERT_GT(png.size(), 8u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
-  for (const std::string& n : clitest::list_dir(dir.path))
-    EXPECT_EQ(n.find(".tmp."), std::string::npos) << n;
+  EXPECT_TRUE(clitest::no_temporaries(dir.path));
 }
 
 }  // namespace
