@@ -190,7 +190,6 @@ PlanRun plan_scenario(Planner& planner, io::LoadedScenario& s, Clock::time_point
     run.error = e.what();
     return run;
   }
-  charge_load_time(s.problem, load_start);
   try {
     sbmpo::app::Environment env;
     if (const sc::ProblemError e = sbmpo::app::build_environment(s.problem, env)) {
@@ -198,6 +197,8 @@ PlanRun plan_scenario(Planner& planner, io::LoadedScenario& s, Clock::time_point
       run.error = io::ScenarioError::format(s.file, e.field, e.message);
       return run;
     }
+    // Reading the scenario and meshes and building the environment come off the budget.
+    charge_load_time(s.problem, load_start);
     if (const sc::ProblemError e = planner.configure(s.problem, std::move(env))) {
       run.kind = PlanRun::Kind::Invalid;
       run.error = io::ScenarioError::format(s.file, e.field, e.message);
@@ -245,7 +246,7 @@ PlanRun plan_scenario(Planner& planner, io::LoadedScenario& s, Clock::time_point
 
 std::vector<std::pair<io::RunFile, io::FileId>> mesh_inputs(const io::LoadedScenario& s) {
   std::vector<std::pair<io::RunFile, io::FileId>> in;
-  for (const io::MeshInput& m : s.meshes) in.push_back({{"the mesh", m.path + "' (" + m.key_path + ")"}, m.id});
+  for (const io::MeshInput& m : s.meshes) in.push_back({{"the mesh", m.path, m.key_path}, m.id});
   return in;
 }
 
@@ -276,12 +277,12 @@ int run_single(const SingleArgs& a) {
       say("sbmpo-plan: " + err);
       std::exit(kExitInvalid);
     }
-    outputs.push_back({{role, path}, &t});
+    outputs.push_back({{role, path, ""}, &t});
   };
   prepare("--out", out, t_out);
   prepare("--summary", a.summary, t_summary);
   prepare("--plot", a.plot, t_plot);
-  std::vector<std::pair<io::RunFile, io::FileId>> inputs = {{{"the scenario", a.scenario}, input_id(a.scenario)}};
+  std::vector<std::pair<io::RunFile, io::FileId>> inputs = {{{"the scenario", a.scenario, ""}, input_id(a.scenario)}};
   if (const std::string clash = io::find_clash(outputs, inputs); !clash.empty()) usage_error(clash);
 
   io::LoadedScenario s;
@@ -467,9 +468,9 @@ int run_batch(const BatchArgs& a) {
     say("sbmpo-plan: " + err);
     return kExitInvalid;
   }
-  const std::vector<std::pair<io::RunFile, const io::OutputTarget*>> outputs = {{{"--out", a.out.empty() ? "-" : a.out}, &target}};
+  const std::vector<std::pair<io::RunFile, const io::OutputTarget*>> outputs = {{{"--out", a.out.empty() ? "-" : a.out, ""}, &target}};
   std::vector<std::pair<io::RunFile, io::FileId>> inputs;
-  for (const std::string& f : a.files) inputs.push_back({{"the scenario", f}, input_id(f)});
+  for (const std::string& f : a.files) inputs.push_back({{"the scenario", f, ""}, input_id(f)});
   if (const std::string clash = io::find_clash(outputs, inputs); !clash.empty()) usage_error(clash);
 
   std::vector<std::string> mine;

@@ -2,6 +2,8 @@
 // Helpers shared by the CLI tests: a scratch directory, and running sbmpo-plan with its
 // stdout and stderr captured.
 
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -12,6 +14,7 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -114,6 +117,94 @@ inline RunResult run_plan_exe(const std::vector<std::string>& args, const std::s
   r.err = slurp(err_path);
   ::unlink(out_path.c_str());
   ::unlink(err_path.c_str());
+  return r;
+}
+
+}  // namespace clitest
+
+namespace clitest {
+
+//! How to run the binary for the hostile-input tests (fork + exec, so limits and users apply).
+struct Spawn {
+  std::vector<std::string> args;
+  std::string cwd;
+  std::string stdin_path;   //!< empty: /dev/null
+  std::string stdout_path;  //!< empty: captured
+  std::vector<std::string> env;  //!< extra NAME=VALUE
+  long long address_space_bytes = 0;  //!< RLIMIT_AS when > 0
+  int uid = -1, gid = -1;   //!< run as this user (root only)
+  double signal_after_s = -1.0;  //!< send `signal` this long after the start
+  int signal = 2;
+  double timeout_s = 60.0;  //!< SIGKILL after this long (code then -9)
+};
+
+struct SpawnResult {
+  int code = -1;       //!< exit status, 128 + N for a signal, -9 for the timeout
+  std::string out, err;
+  double seconds = 0.0;
+};
+
+inline SpawnResult spawn(const Spawn& s) {
+  SpawnResult r;
+  char templ[] = "/tmp/sbmpo-cli-io.XXXXXX";
+  const std::string io_dir = ::mkdtemp(templ);
+  const std::string out_path = s.stdout_path.empty() ? io_dir + "/out" : s.stdout_path;
+  const std::string err_path = io_dir + "/err";
+  std::vector<std::string> all = {SBMPO_PLAN_EXE};
+  all.insert(all.end(), s.args.begin(), s.args.end());
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int in = ::open(s.stdin_path.empty() ? "/dev/null" : s.stdin_path.c_str(), O_RDONLY);
+    const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | (s.stdout_path.empty() ? O_TRUNC : O_APPEND), 0644);
+    const int err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (in < 0 || out < 0 || err < 0) ::_exit(125);
+    ::dup2(in, 0);
+    ::dup2(out, 1);
+    ::dup2(err, 2);
+    if (!s.cwd.empty() && ::chdir(s.cwd.c_str()) != 0) ::_exit(125);
+    if (s.address_space_bytes > 0) {
+      struct rlimit rl {};
+      rl.rlim_cur = rl.rlim_max = static_cast<rlim_t>(s.address_space_bytes);
+      ::setrlimit(RLIMIT_AS, &rl);
+    }
+    if (s.gid >= 0 && ::setgid(static_cast<gid_t>(s.gid)) != 0) ::_exit(125);
+    if (s.uid >= 0 && ::setuid(static_cast<uid_t>(s.uid)) != 0) ::_exit(125);
+    for (const std::string& e : s.env) ::putenv(const_cast<char*>(e.c_str()));
+    std::vector<char*> argv;
+    for (std::string& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(126);
+  }
+  bool signalled = false;
+  int status = 0;
+  for (;;) {
+    const pid_t w = ::waitpid(pid, &status, WNOHANG);
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (w == pid) {
+      r.seconds = t;
+      r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      break;
+    }
+    if (!signalled && s.signal_after_s >= 0.0 && t >= s.signal_after_s) {
+      ::kill(pid, s.signal);
+      signalled = true;
+    }
+    if (t > s.timeout_s) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      r.seconds = t;
+      r.code = -9;
+      break;
+    }
+    ::usleep(2000);
+  }
+  if (s.stdout_path.empty()) r.out = slurp(out_path);
+  r.err = slurp(err_path);
+  ::unlink(err_path.c_str());
+  if (s.stdout_path.empty()) ::unlink(out_path.c_str());
+  ::rmdir(io_dir.c_str());
   return r;
 }
 

@@ -296,6 +296,8 @@ struct OutputTarget {
 struct RunFile {
   std::string role;
   std::string path;
+  std::string note;  //!< optional, in parentheses after the path ("obstacles[2].mesh.file")
+  std::string quoted() const { return "'" + path + "'" + (note.empty() ? std::string() : " (" + note + ")"); }
 };
 
 //! "" when no output is an input or another output; else the message naming both.
@@ -313,13 +315,13 @@ struct RunFile {
     const OutputTarget& a = *outputs[i].second;
     for (std::size_t j = i + 1; j < outputs.size(); ++j)
       if (same(a, *outputs[j].second))
-        return outputs[i].first.role + " '" + outputs[i].first.path + "' and " + outputs[j].first.role + " '" +
-               outputs[j].first.path + "' name the same file";
+        return outputs[i].first.role + " " + outputs[i].first.quoted() + " and " + outputs[j].first.role + " " +
+               outputs[j].first.quoted() + " name the same file";
     if (a.is_char_device() || !a.exists) continue;
     for (const auto& [in, id] : inputs)
       if (a.id == id)
-        return outputs[i].first.role + " '" + outputs[i].first.path + "' would overwrite " + in.role + " '" +
-               in.path + "'";
+        return outputs[i].first.role + " " + outputs[i].first.quoted() + " would overwrite " + in.role + " " +
+               in.quoted();
   }
   return {};
 }
