@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fuzzes the scenario parser with libFuzzer (clang) for a bounded time: scripts/fuzz.sh [SECONDS].
+# Fuzzes the scenario reader (include/sbmpo/io/scenario_yaml.hpp) with libFuzzer (clang) for a bounded time: scripts/fuzz.sh [SECONDS].
 # Seeds: the shipped example scenarios. Fails if the fuzzer finds a crash, a leak, undefined
 # behaviour, or an exception other than ScenarioError.
 set -euo pipefail
@@ -18,8 +18,8 @@ OUT=build-fuzz
 mkdir -p "$OUT/corpus"
 cp examples/scenarios/*.yaml "$OUT/corpus/"
 clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-  -Iinclude -Isrc -I/usr/include/eigen3 \
-  tests/fuzz/fuzz_scenario.cpp src/scenario.cpp -lyaml-cpp -o "$OUT/fuzz_scenario"
+  -Iinclude -I/usr/include/eigen3 \
+  tests/fuzz/fuzz_scenario.cpp -lyaml-cpp -o "$OUT/fuzz_scenario"
 "$OUT/fuzz_scenario" -max_total_time="$SECS" -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
   -print_final_stats=1 "$OUT/corpus" 2>&1 | tail -n 25
 echo "fuzz: no crash in ${SECS} s"

@@ -7,7 +7,8 @@ velocity, Euler attitude, angular rate, thrust and torque (like Figures 6 and 7)
         --scenario scenario.yaml] --out plan.png [--format png] [--title NAME]
 
 The scene JSON is what sbmpo-plan writes for --plot (obstacles in SI, quaternions w, x, y, z
-body to target). --scenario reads the YAML directly instead (needs PyYAML); it understands the
+body to target, and `euler_zyx_deg`, the yaw, pitch, roll of every waypoint, which the attitude
+profile draws). --scenario reads the YAML directly instead (needs PyYAML); it understands the
 same obstacle keys. Only matplotlib (Agg backend) and the standard library are required.
 """
 
@@ -46,11 +47,27 @@ def rotate(m, v):
 
 
 def euler_zyx_deg(q):
-    """yaw, pitch, roll in degrees (intrinsic Z-Y-X) of a unit quaternion."""
+    """yaw, pitch, roll in degrees (intrinsic Z-Y-X) of a unit quaternion.
+
+    Used only without a scene from sbmpo-plan (which carries the angles it computed with the
+    library's spacecraft::euler_zyx_rad_from_quat). This is the same corrected formula: cos(pitch)
+    from the first column of R, and at gimbal lock (cos(pitch) < 1e-7) roll = 0 and
+    yaw = 2 atan2(z, w), so the angles still describe the rotation at pitch = +-90 deg.
+    """
     w, x, y, z = q
-    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    r00 = 1 - 2 * (y * y + z * z)
+    r10 = 2 * (w * z + x * y)
     s = max(-1.0, min(1.0, 2 * (w * y - z * x)))
-    pitch = math.asin(s)
+    cp = math.hypot(r00, r10)
+    if cp < 1e-7:
+        yaw = 2 * math.atan2(z, w)
+        if yaw > math.pi:
+            yaw -= 2 * math.pi
+        if yaw <= -math.pi:
+            yaw += 2 * math.pi
+        return yaw * DEG, (90.0 if s > 0 else -90.0), 0.0
+    yaw = math.atan2(r10, r00)
+    pitch = math.atan2(s, cp)
     roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
     return yaw * DEG, pitch * DEG, roll * DEG
 
@@ -289,7 +306,10 @@ def main():
     ax.set_zlabel("z [m]")
     ax.set_title("path in the target frame")
 
-    eul = [euler_zyx_deg(q) for q in quats]
+    # The angles sbmpo-plan computed (one conversion, in the library); our own only without them.
+    eul = scene.get("euler_zyx_deg")
+    if not eul or len(eul) != len(quats):
+        eul = [euler_zyx_deg(q) for q in quats]
     profiles = [
         ("position [m]", [d["x"], d["y"], d["z"]], ("x", "y", "z")),
         ("velocity [m/s]", [d["vx"], d["vy"], d["vz"]], ("vx", "vy", "vz")),

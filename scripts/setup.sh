@@ -2,7 +2,7 @@
 # Installs, from Debian 12's packages, whatever sbmpo needs that is missing. Idempotent: it says
 # what it installs and installs nothing when everything is present. Needs root or sudo.
 set -euo pipefail
-PKGS=(build-essential cmake libeigen3-dev libfcl-dev libccd-dev libyaml-cpp-dev libgtest-dev
+PKGS=(build-essential cmake libeigen3-dev libfcl-dev libccd-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev
       libbenchmark-dev python3-matplotlib python3-yaml libompl-dev)
 missing=()
 for p in "${PKGS[@]}"; do

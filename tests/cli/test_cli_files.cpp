@@ -244,7 +244,7 @@ TEST(CliFiles, MultiDocumentYamlIsAnError) {
   spit(d.file("m.yaml"), std::string(kMinimal) + "---\n" + kMinimal);
   const auto r = spawn(in_dir(d, {"m.yaml", "--quiet"}));
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err, "m.yaml: (top level): the file holds 2 YAML documents (separated by '---'); a scenario is exactly one\n");
+  EXPECT_EQ(r.err, "m.yaml: (top level): the file holds more than one YAML document (separated by '---'); a scenario is exactly one\n");
   EXPECT_FALSE(exists(d.file("m.csv")));
 }
 

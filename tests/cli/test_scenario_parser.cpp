@@ -242,7 +242,11 @@ TEST(ScenarioParser, FiniteButUnusableValuesNameTheirKey) {
 
 TEST(ScenarioParser, MultiDocumentFileIsAnError) {
   EXPECT_EQ(error_of(kSG + "---\n" + kSG),
-            "s.yaml: (top level): the file holds 2 YAML documents (separated by '---'); a scenario is exactly one");
+            "s.yaml: (top level): the file holds more than one YAML document (separated by '---'); a scenario is exactly one");
+  // yaml-cpp 0.7 reports endless empty documents for a stray ',' (LoadAll never returns): the
+  // reader stops counting and reports the file as more than one document (found by the fuzzer).
+  EXPECT_EQ(error_of(",0]\n"), "s.yaml: (top level): the file holds more than one YAML document "
+                                "(separated by '---'); a scenario is exactly one");
   // One document with an explicit start marker is fine.
   EXPECT_EQ(error_of("---\n" + kSG), "(no error)");
 }

@@ -47,6 +47,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include "sbmpo/io/closed_loop.hpp"
@@ -761,6 +762,32 @@ inline void check_reach(const Reader& rd, const spacecraft::Problem& pr) {
                         " s, but step_s * min(max_iterations, max_nodes - 1) allows " + num(horizon_s) + " s");
 }
 
+//! Counts documents without building them. yaml-cpp 0.7's LoadAll never returns on some
+//! malformed streams (its parser keeps reporting empty documents, found by scripts/fuzz.sh), so
+//! the count stops at `cap`.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+//! Number of YAML documents in `text`, counted up to `cap`. Throws YAML::Exception on syntax.
+inline int count_documents(const std::string& text, int cap) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentCounter counter;
+  int n = 0;
+  while (n < cap && parser.HandleNextDocument(counter)) ++n;
+  return n;
+}
+
 inline std::string stem_of(const std::string& file) {
   std::string stem = file.substr(file.find_last_of('/') == std::string::npos ? 0 : file.find_last_of('/') + 1);
   const auto dot = stem.find_last_of('.');
@@ -775,19 +802,19 @@ inline std::string stem_of(const std::string& file) {
 inline LoadedScenario parse_scenario(const std::string& yaml_text, const std::string& file,
                                      const std::string& directory, const ReadOptions& options = {}) {
   namespace y = detail::yaml;
-  std::vector<YAML::Node> docs;
+  YAML::Node root;
+  int documents = 0;
   try {
-    docs = YAML::LoadAll(yaml_text);
+    root = YAML::Load(yaml_text);  // the first document
+    documents = y::count_documents(yaml_text, 2);
   } catch (const YAML::Exception& e) {
     const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
     const int col = e.mark.is_null() ? 0 : e.mark.column + 1;
     throw ScenarioError(file, "", "YAML syntax error: " + e.msg, line, col);
   }
   const y::Reader rd(file);
-  if (docs.size() > 1)
-    rd.fail("(top level)", "the file holds " + std::to_string(docs.size()) +
-                               " YAML documents (separated by '---'); a scenario is exactly one");
-  const YAML::Node root = docs.empty() ? YAML::Node(YAML::NodeType::Null) : docs.front();
+  if (documents > 1)
+    rd.fail("(top level)", "the file holds more than one YAML document (separated by '---'); a scenario is exactly one");
   try {
     LoadedScenario out;
     out.file = file;
