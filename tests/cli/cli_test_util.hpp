@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -134,6 +135,7 @@ struct Spawn {
   long long address_space_bytes = 0;  //!< RLIMIT_AS when > 0
   int uid = -1, gid = -1;   //!< run as this user (root only)
   double signal_after_s = -1.0;  //!< send `signal` this long after the start
+  std::function<bool()> signal_when;  //!< ... or as soon as this returns true (polled every 2 ms)
   int signal = 2;
   double timeout_s = 60.0;  //!< SIGKILL after this long (code then -9)
 };
@@ -187,7 +189,7 @@ inline SpawnResult spawn(const Spawn& s) {
       r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
       break;
     }
-    if (!signalled && s.signal_after_s >= 0.0 && t >= s.signal_after_s) {
+    if (!signalled && ((s.signal_after_s >= 0.0 && t >= s.signal_after_s) || (s.signal_when && s.signal_when()))) {
       ::kill(pid, s.signal);
       signalled = true;
     }

@@ -29,7 +29,8 @@ using clitest::spit;
 const char* const kMinimal = "start:\n  position: [-20, 10, 5]\ngoal:\n  position: [0, 0, 0]\n";
 const char* const kHeader = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,ux,uy,uz,taux,tauy,tauz\n";
 
-//! A scenario that plans for about ten seconds (a closed cage, a large node budget).
+//! A scenario that plans for seconds (a closed cage, a large node budget): about 3 s to allocate
+//! the node pool, then several seconds of search.
 const char* const kSlow =
     "name: slow\nstart:\n  position: [-30.0, 0.0, 0.0]\ngoal:\n  position: [0.0, 0.0, 0.0]\n"
     "obstacles:\n"
@@ -39,7 +40,7 @@ const char* const kSlow =
     "  - box: {center: [0.0, 6.0, 0.0], size: [13.0, 1.0, 13.0]}\n"
     "  - box: {center: [0.0, 0.0, -6.0], size: [13.0, 13.0, 1.0]}\n"
     "  - box: {center: [0.0, 0.0, 6.0], size: [13.0, 13.0, 1.0]}\n"
-    "planner: {max_iterations: 100000000, max_nodes: 2000000, time_budget_s: 60.0}\n";
+    "planner: {max_iterations: 100000000, max_nodes: 800000, time_budget_s: 60.0}\n";
 
 struct stat stat_of(const std::string& p) {
   struct stat st {};
@@ -276,11 +277,11 @@ TEST(CliFiles, SigintMidPlanExits130AndLeavesEverythingAsItWas) {
   spit(d.file("out.csv"), "earlier\n");
   for (const int sig : {SIGINT, SIGTERM}) {
     Spawn s = in_dir(d, {"slow.yaml", "--out", "out.csv", "--summary", "s.json", "--partial", "--quiet"});
-    s.signal_after_s = 1.0;
+    s.signal_after_s = 4.0;  // during the search (the pool takes about 3 s on the CI machine)
     s.signal = sig;
     const auto r = spawn(s);
     EXPECT_EQ(r.code, 128 + sig);
-    EXPECT_LT(r.seconds, 3.0);
+    EXPECT_LT(r.seconds, 5.5) << "the signal must end the run at once";
     EXPECT_EQ(slurp(d.file("out.csv")), "earlier\n");
     EXPECT_FALSE(exists(d.file("s.json")));
     EXPECT_TRUE(no_temporaries(d.path));
@@ -293,7 +294,12 @@ TEST(CliFiles, SigintDuringBatchKeepsTheFinishedRows) {
   spit(d.file("slow.yaml"), kSlow);
   spit(d.file("res.csv"), "earlier\n");
   Spawn s = in_dir(d, {"batch", "a.yaml", "slow.yaml", "--out", "res.csv", "--quiet"});
-  s.signal_after_s = 1.5;
+  // Signal once the first row is in the (temporary) results file, while slow.yaml runs.
+  s.signal_when = [&] {
+    for (const std::string& n : clitest::list_dir(d.path))
+      if (n.rfind(".sbmpo-", 0) == 0 && slurp(d.file(n)).find("\na.yaml,a,solved,") != std::string::npos) return true;
+    return false;
+  };
   const auto r = spawn(s);
   EXPECT_EQ(r.code, 130);
   const std::string res = slurp(d.file("res.csv"));
