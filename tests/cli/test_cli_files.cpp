@@ -337,6 +337,39 @@ TEST(CliFiles, ReplacedOutputKeepsModeAndOwner) {
   EXPECT_NE(slurp(d.file("theirs.json")).find("\"solved\": true"), std::string::npos);
 }
 
+TEST(CliFiles, ReadOnlyOrForeignFilesAreRefusedForOrdinaryUsers) {
+  // As an ordinary user (nobody when the tests run as root): a read-only file of one's own and a
+  // file of another user are not replaced behind their owner's back; refused before planning.
+  const passwd* nobody = ::getpwnam("nobody");
+  if (::geteuid() == 0 && nobody == nullptr) GTEST_SKIP() << "no user 'nobody'";
+  ScratchDir d;
+  ASSERT_EQ(::chmod(d.path.c_str(), 0777), 0);
+  spit(d.file("slow.yaml"), kSlow);
+  ASSERT_EQ(::chmod(d.file("slow.yaml").c_str(), 0644), 0);
+  spit(d.file("ro.csv"), "keep\n");
+  spit(d.file("root.csv"), "root's\n");
+  Spawn s = in_dir(d, {"slow.yaml", "--out", "ro.csv", "--quiet"});
+  if (::geteuid() == 0) {
+    ASSERT_EQ(::chown(d.file("ro.csv").c_str(), nobody->pw_uid, nobody->pw_gid), 0);
+    s.uid = static_cast<int>(nobody->pw_uid);
+    s.gid = static_cast<int>(nobody->pw_gid);
+  }
+  ASSERT_EQ(::chmod(d.file("ro.csv").c_str(), 0444), 0);
+  auto r = spawn(s);
+  if (r.code == 126 || r.code == 125) GTEST_SKIP() << "'nobody' cannot run the test binary here";
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "sbmpo-plan: cannot write 'ro.csv': it is read-only\n");
+  EXPECT_LT(r.seconds, 1.0);
+  EXPECT_EQ(slurp(d.file("ro.csv")), "keep\n");
+  if (::geteuid() != 0) return;
+  s.args = {"slow.yaml", "--out", "root.csv", "--quiet"};
+  r = spawn(s);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "sbmpo-plan: cannot write 'root.csv': it is owned by user 0 and replacing it would change its "
+                   "owner; remove it or write elsewhere\n");
+  EXPECT_EQ(slurp(d.file("root.csv")), "root's\n");
+}
+
 // ---- what reaches the terminal and the JSON ----
 
 TEST(CliFiles, NamesWithEscapeBytesAreSanitisedOnTheTerminal) {

@@ -5,8 +5,8 @@
 //!
 //! `read_capped(path, max_bytes, kind, out)`:
 //!  - `path` "-" is standard input (descriptor 0, never closed);
-//!  - the file is opened with O_NONBLOCK and its type is checked on the open descriptor (fstat),
-//!    so a FIFO or a device swapped in after a check cannot block or feed it forever;
+//!  - the type is checked on the open descriptor (fstat); `RegularFile` inputs are opened with
+//!    O_NONBLOCK, so a FIFO or a device in their place cannot block the open or feed it forever;
 //!  - `InputKind::RegularFile` (meshes) refuses anything but a regular file at once;
 //!    `InputKind::Stream` (scenarios) also takes FIFOs, pipes, terminals and character devices,
 //!    read with blocking I/O like any other program's stdin;
@@ -70,7 +70,9 @@ inline const char* file_type_text(const struct stat& st) noexcept {
   int fd = 0;
   if (!is_stdin) {
     do {
-      fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+      // Regular-file inputs open without blocking, so a FIFO put in their place cannot hang the
+      // open; streams open as `cat` opens them (a FIFO waits for its writer).
+      fd = ::open(path.c_str(), O_RDONLY | O_NOCTTY | O_CLOEXEC | (kind == InputKind::RegularFile ? O_NONBLOCK : 0));
     } while (fd < 0 && errno == EINTR);
     if (fd < 0) return std::strerror(errno);
   }
@@ -93,11 +95,6 @@ inline const char* file_type_text(const struct stat& st) noexcept {
     return std::string("it is ") + file_type_text(st) + ", not a file or a stream";
   if (regular && st.st_size > static_cast<off_t>(max_bytes))
     return "it is larger than " + byte_size_text(max_bytes) + " (" + std::to_string(st.st_size) + " bytes)";
-  if (!regular && !is_stdin) {
-    // Streams are read with blocking I/O, as any program reads its input.
-    const int flags = ::fcntl(fd, F_GETFL);
-    if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
-  }
   if (regular) out.reserve(static_cast<std::size_t>(st.st_size));
   char buf[1 << 16];
   for (;;) {

@@ -9,7 +9,8 @@
 //!    `.sbmpo-XXXXXX` in the same folder, fsync'ed and renamed over the path at the end
 //!    (`OutputWriter::commit`), so the old file stays whole until the new one is complete. The
 //!    replacement keeps the old file's mode and owner (set on the temporary before any byte is
-//!    written); a file owned by another user is refused unless running as root.
+//!    written); a file owned by another user, of a group the process is not in, or made
+//!    read-only (no write permission) is refused before planning unless running as root.
 //!  - A symbolic link is followed: the file it points to is replaced through a temporary beside
 //!    it (the link itself stays a link). A link to a missing file creates that file.
 //!  - A character device or a FIFO (`/dev/null`, a terminal, a named pipe) is written through:
@@ -148,6 +149,16 @@ inline int descriptor_of(const std::string& p) noexcept {
   return -1;
 }
 
+//! True when the process is a member of group `g` (supplementary groups included).
+inline bool in_group(gid_t g) noexcept {
+  if (g == ::getegid()) return true;
+  gid_t groups[256];
+  const int n = ::getgroups(256, groups);
+  for (int i = 0; i < n; ++i)
+    if (groups[i] == g) return true;
+  return false;
+}
+
 //! The process umask, read once (the first call must come before threads start).
 inline mode_t process_umask() noexcept {
   static const mode_t m = [] {
@@ -265,9 +276,16 @@ struct OutputTarget {
     if (!S_ISREG(st.st_mode))
       return "cannot write " + q + ": it is " + file_type_text(st) +
              "; outputs go to regular files, character devices or FIFOs";
-    if (st.st_uid != ::geteuid() && ::geteuid() != 0)
-      return "cannot write " + q + ": it is owned by user " + std::to_string(st.st_uid) +
-             " and replacing it would change its owner; remove it or write elsewhere";
+    if (::geteuid() != 0) {
+      if (st.st_uid != ::geteuid())
+        return "cannot write " + q + ": it is owned by user " + std::to_string(st.st_uid) +
+               " and replacing it would change its owner; remove it or write elsewhere";
+      if (st.st_gid != ::getegid() && !d::in_group(st.st_gid))
+        return "cannot write " + q + ": its group " + std::to_string(st.st_gid) +
+               " is not one of yours, and replacing it would change it";
+      // A file its owner made read-only is not overwritten behind its back (rename could).
+      if (::access(p.c_str(), W_OK) != 0) return "cannot write " + q + ": it is read-only";
+    }
   } else {
     struct stat ds {};
     if (::stat(folder.c_str(), &ds) != 0)
