@@ -74,12 +74,60 @@ Exit codes: 0 solved, 1 no solution within the limits (batch: some unsolved),
 Errors are one line on stderr: FILE: KEY.PATH: MESSAGE (syntax errors FILE:LINE:COL: ...).
 )";
 
-//! One line on stderr, made terminal-safe (user strings may hold escape bytes).
-void say(const std::string& line) { std::cerr << io::terminal_safe(line) << "\n" << std::flush; }
+//! Serialises whole lines on stderr (batch workers, library messages).
+std::mutex g_stderr_mutex;
+
+//! One line on stderr, made terminal-safe (user strings may hold escape bytes). Written with C
+//! stdio, so it bypasses the std::cerr capture below.
+void say(const std::string& line) {
+  const std::lock_guard<std::mutex> lock(g_stderr_mutex);
+  std::fputs((io::terminal_safe(line) + "\n").c_str(), stderr);
+  std::fflush(stderr);
+}
 
 [[noreturn]] void usage_error(const std::string& msg) {
-  std::cerr << "sbmpo-plan: " << io::terminal_safe(msg) << "\n" << kUsage << std::flush;
+  {
+    const std::lock_guard<std::mutex> lock(g_stderr_mutex);
+    std::fputs(("sbmpo-plan: " + io::terminal_safe(msg) + "\n" + kUsage).c_str(), stderr);
+    std::fflush(stderr);
+  }
   std::exit(kExitInvalid);
+}
+
+//! Whatever a library writes to std::cerr or std::clog (FCL prints some warnings there) leaves
+//! as whole, terminal-safe lines prefixed "sbmpo-plan: library: ", never unprefixed.
+class PrefixedLines : public std::streambuf {
+ protected:
+  int overflow(int ch) override {
+    if (ch == traits_type::eof()) return traits_type::not_eof(ch);
+    line_ += static_cast<char>(ch);
+    if (ch == '\n') flush_line();
+    return ch;
+  }
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    for (std::streamsize i = 0; i < n; ++i) overflow(static_cast<unsigned char>(s[i]));
+    return n;
+  }
+  int sync() override {
+    flush_line();
+    return 0;
+  }
+
+ private:
+  static void flush_line() {
+    if (line_.empty()) return;
+    if (line_.back() == '\n') line_.pop_back();
+    if (!line_.empty()) say("sbmpo-plan: library: " + line_);
+    line_.clear();
+  }
+  static thread_local std::string line_;
+};
+thread_local std::string PrefixedLines::line_;
+
+void capture_library_stderr() {
+  static PrefixedLines buf;
+  std::cerr.rdbuf(&buf);
+  std::clog.rdbuf(&buf);
 }
 
 std::uint64_t parse_seed(const std::string& s) {
@@ -310,7 +358,11 @@ int run_single(const SingleArgs& a) {
   const bool stdout_taken = std::any_of(outputs.begin(), outputs.end(), [](const auto& o) {
     return o.second->mode == io::OutputMode::Descriptor && o.second->descriptor == 1;
   });
-  (stdout_taken ? std::cerr : std::cout) << io::human_summary(run.summary) << std::endl;
+  if (stdout_taken) {
+    say(io::human_summary(run.summary));
+  } else {
+    std::cout << io::human_summary(run.summary) << std::endl;
+  }
 
   const bool write_path = run.summary.solved || a.partial;
   std::string csv_text;
@@ -526,6 +578,7 @@ void reject_extras(const std::vector<std::string>& extras, const std::vector<std
 
 int run_main(int argc, char** argv) {
   io::install_signal_cleanup();
+  capture_library_stderr();
   CLI::App app{std::string(kUsage) + "\nPlan a 6-DOF spacecraft rendezvous with Sampling-Based Model Predictive "
                                      "Optimization (Francis et al., AIAA GNC 2013).",
                "sbmpo-plan"};
