@@ -34,7 +34,9 @@ struct SpacecraftParams {
     if ((inertia_kgm2 - inertia_kgm2.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale)
       return "inertia_kgm2";
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(inertia_kgm2, Eigen::EigenvaluesOnly);
+    if (eig.info() != Eigen::Success) return "inertia_kgm2";  // the decomposition did not converge
     const Eigen::Vector3d l = eig.eigenvalues();  // ascending
+    if (!l.allFinite()) return "inertia_kgm2";
     if (!(l[0] > 0.0)) return "inertia_kgm2";
     if (l[2] > (l[0] + l[1]) * (1.0 + 1e-9)) return "inertia_kgm2";
     for (int i = 0; i < 3; ++i) {
