@@ -324,6 +324,20 @@ TEST(Output, JsonSummaryIsValidUtf8WithDynamicsAndEveryField) {
   EXPECT_NE(text.find("\\u001b"), std::string::npos) << "control characters escaped in JSON";
 }
 
+TEST(Output, SceneCarriesTheLibrarysEulerAnglesEvenAtGimbalLock) {
+  // The plot draws these angles; they come from the one conversion, correct at pitch = 90 deg.
+  const io::LoadedScenario s = parse(kSG);
+  Traj t;
+  sc::State x = sc::State::Zero();
+  x.segment<4>(sc::kQuat) = sc::quat_from_euler_zyx_rad(30.0 * kPi / 180, 0.5 * kPi, 0.0);
+  t.states = {x};
+  const io::Json j = io::scene_json(s.problem, t, {});
+  ASSERT_EQ(j["euler_zyx_deg"].size(), 1u);
+  EXPECT_NEAR(j["euler_zyx_deg"][0][0].get<double>(), 30.0, 1e-9);
+  EXPECT_NEAR(j["euler_zyx_deg"][0][1].get<double>(), 90.0, 1e-9);
+  EXPECT_NEAR(j["euler_zyx_deg"][0][2].get<double>(), 0.0, 1e-9);
+}
+
 TEST(Text, TerminalSafeEscapesControlsAndBadBytes) {
   EXPECT_EQ(io::terminal_safe("plain name-1.yaml"), "plain name-1.yaml");
   EXPECT_EQ(io::terminal_safe("a\x1b]0;pwned\x07z"), "a\\x1B]0;pwned\\x07z");

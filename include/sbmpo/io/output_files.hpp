@@ -26,8 +26,10 @@
 //!    is removed (or, for an output opened with `keep_on_signal`, cut back to its last complete
 //!    write and renamed into place), a registered child process is sent SIGTERM, and the process
 //!    exits with 128 + the signal number. The handler only calls async-signal-safe functions
-//!    (unlink, ftruncate, rename, kill, _exit) on a fixed table of paths, filled with signals
-//!    blocked.
+//!    (unlink, ftruncate, rename, kill, _exit) on a fixed table of 64 paths, filled with the
+//!    signals blocked in the creating thread. A signal delivered to another thread inside that
+//!    window (between mkstemp and the table entry, a few microseconds) would miss the file, so
+//!    sbmpo-plan creates temporaries only while one thread runs (before batch workers start).
 
 #include <atomic>
 #include <cerrno>
