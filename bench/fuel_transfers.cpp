@@ -203,7 +203,7 @@ int main(int argc, char** argv) {
   };
 
   std::printf("Minimum-fuel plans under HCW (%.0f km, n = %.4e rad/s, period %.0f s), Table 2 "
-              "vehicle, seed %llu, connect_patience %d\n\n",
+              "vehicle, seed %llu, improve_iterations %d\n\n",
               altitude_km, hcw.mean_motion_radps, 2 * kPi / hcw.mean_motion_radps,
               static_cast<unsigned long long>(seed), patience);
   std::printf("| case | status | plan duration (s) | plan Δv (m/s) | two-impulse Δv, same duration (m/s) | "
@@ -218,7 +218,8 @@ int main(int argc, char** argv) {
     prm.max_iterations = 5000;
     prm.max_nodes = 100000;
     prm.connect_every = 1;
-    prm.connect_patience = patience;
+    prm.improve_iterations = patience;
+    prm.restart_on_improvement = false;
     prm.goal_check_on_generation = true;
     const double cell = std::max(2.0, 0.01 * c.r0_m.norm());
     for (int i = 0; i < 3; ++i) {

@@ -89,6 +89,7 @@ class RendezvousPlanner {
     goal_ = goal;
     settings_ = s;
     active_ = Active::None;
+    last_status_ = Status::InvalidParameters;
     invalid_ = craft.validate();
     if (invalid_ == nullptr) invalid_ = goal.validate();
     if (invalid_ == nullptr) invalid_ = dynamics.validate();
@@ -142,14 +143,18 @@ class RendezvousPlanner {
         break;
     }
     if (st != Status::Ok) active_ = Active::None;
+    last_status_ = st;
     return st;
   }
+  //! What the last configure() returned (Ok, InvalidParameters or OutOfMemory).
+  Status last_status() const noexcept { return last_status_; }
 
   //! Configure for a whole Problem with the obstacle environment `checker` built from it
   //! (allocates). Returns the offending field, named as the YAML names it.
   ProblemError configure(const Problem& problem, Checker checker) {
     if (ProblemError e = problem.validate()) return e;
     const Status st = configure(problem.spacecraft, problem.goal, std::move(checker), problem.planner);
+    last_status_ = st;
     if (st == Status::OutOfMemory)
       return ProblemError{"planner.max_nodes", "cannot reserve the search memory for this many nodes"};
     if (st != Status::Ok)
@@ -241,6 +246,7 @@ class RendezvousPlanner {
     p.final_weight = s.final_weight;
     p.improve_iterations = s.improve_iterations;
     p.improve_until_time_budget = s.improve_until_time_budget;
+    p.restart_on_improvement = s.restart_on_improvement;
     p.goal_check_on_generation = s.goal_check_on_generation;
     p.connect_every = s.analytic_connection ? s.connect_every : 0;
     for (int i = 0; i < 3; ++i) {
@@ -332,6 +338,7 @@ class RendezvousPlanner {
   State start_ = State::Zero();
   const char* invalid_ = "not configured";
   Active active_ = Active::None;
+  Status last_status_ = Status::InvalidParameters;
   std::unique_ptr<PlannerT<TimeHeuristic, ElapsedTimeCost>> time_;
   std::unique_ptr<PlannerT<DistanceHeuristic, DistanceCost>> dist_;
   std::unique_ptr<PlannerT<FuelHeuristic, FuelCost>> fuel_;

@@ -62,6 +62,9 @@ struct RendezvousSettings {
   int improve_iterations = 0;
   //! Anytime: improve until time_budget_s instead (results then depend on the machine's speed).
   bool improve_until_time_budget = false;
+  //! Anytime: restart the search after each improvement (restarting weighted A*) instead of
+  //! re-keying the open list (anytime repairing A*).
+  bool restart_on_improvement = true;
   //! Heuristic acceleration bounds of the body aligned with the target frame (tighter, but only
   //! near-optimistic when the body rotates; see MinTimeOptions / MinDistanceOptions).
   bool heuristic_assume_aligned = false;

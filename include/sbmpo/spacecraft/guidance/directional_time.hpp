@@ -15,8 +15,8 @@
 //! the whole distance at the whole (ball) acceleration while the per-axis bound lets every axis
 //! use A at once.
 //!
-//! Natural accelerations (dynamics.hpp) widen A by their bound over the region of interest, so
-//! the bound stays admissible under a rotating frame too.
+//! Natural accelerations (dynamics.hpp) widen A by their bound over the region the chaser can
+//! reach in the time, so the bound stays admissible under a rotating frame too.
 //!
 //! `DirectionalMinTimeHeuristic` is the max of this and the attitude bound of MinTimeHeuristic
 //! (AttitudeBound::Geodesic is admissible): the default minimum-time heuristic of the facade.
@@ -58,24 +58,38 @@ inline double directional_min_time_s(const Eigen::Vector3d& r, const Eigen::Vect
 }
 
 //! Minimum-time heuristic (s): max of the directional translation bound and the attitude
-//! bound of MinTimeHeuristic (AttitudeBound::Geodesic by default: admissible).
-class DirectionalMinTimeHeuristic {
+//! bound of BasicMinTimeHeuristic<Dynamics> (AttitudeBound::Geodesic by default: admissible).
+//! Under a rotating frame the acceleration bound is widened by the natural acceleration the
+//! chaser can meet, as BasicMinTimeHeuristic does (heuristics.hpp): with g(t) the directional
+//! time under the bound widened over [0, t], T* >= min(t, g(t)); g(t0) at the free-space time t0
+//! is the admissible value used.
+template <class Dynamics = FreeSpace>
+class BasicDirectionalMinTimeHeuristic {
  public:
-  DirectionalMinTimeHeuristic() : DirectionalMinTimeHeuristic(SpacecraftParams{}, GoalRegion{}) {}
-  //! `extra_accel_mps2`: a bound on the natural acceleration to add to the thrusters' (0 in
-  //! free space).
-  DirectionalMinTimeHeuristic(const SpacecraftParams& p, const GoalRegion& goal,
-                              AttitudeBound attitude = AttitudeBound::Geodesic,
-                              double extra_accel_mps2 = 0.0) noexcept
-      : goal_r_(goal.position_m), goal_v_(goal.velocity_mps) {
-    accel_ = p.max_thrust_N.norm() / p.mass_kg + extra_accel_mps2;
+  BasicDirectionalMinTimeHeuristic()
+      : BasicDirectionalMinTimeHeuristic(SpacecraftParams{}, GoalRegion{}) {}
+  BasicDirectionalMinTimeHeuristic(const SpacecraftParams& p, const GoalRegion& goal,
+                                   AttitudeBound attitude = AttitudeBound::Geodesic,
+                                   const Dynamics& dynamics = Dynamics{}) noexcept
+      : goal_r_(goal.position_m), goal_v_(goal.velocity_mps), dynamics_(dynamics), reach_(dynamics) {
+    accel_ = p.max_thrust_N.norm() / p.mass_kg;
     MinTimeOptions o;
     o.attitude = attitude;
-    attitude_ = MinTimeHeuristic(p, goal, o);
+    attitude_ = BasicMinTimeHeuristic<Dynamics>(p, goal, o, dynamics);
     none_ = attitude == AttitudeBound::None;
   }
   double translation_time_s(const State& x) const noexcept {
-    return directional_min_time_s(x.segment<3>(kPos), x.segment<3>(kVel), goal_r_, goal_v_, accel_);
+    const Eigen::Vector3d r = x.segment<3>(kPos), v = x.segment<3>(kVel);
+    const double t0 = directional_min_time_s(r, v, goal_r_, goal_v_, accel_);
+    if constexpr (!Dynamics::kRotatingFrame) {
+      return t0;
+    } else {
+      if (!reach_.valid) return 0.0;
+      double range, speed;
+      reach_.over_time(r.norm(), v.norm(), accel_, t0, range, speed);
+      const double widened = accel_ + dynamics_.natural_acceleration_bound_mps2(range, speed);
+      return directional_min_time_s(r, v, goal_r_, goal_v_, widened);
+    }
   }
   double operator()(const State& x) const noexcept {
     const double t = translation_time_s(x);
@@ -87,8 +101,12 @@ class DirectionalMinTimeHeuristic {
  private:
   Eigen::Vector3d goal_r_, goal_v_;
   double accel_ = 0.0;
-  MinTimeHeuristic attitude_;
+  Dynamics dynamics_;
+  detail::NaturalReach reach_;
+  BasicMinTimeHeuristic<Dynamics> attitude_;
   bool none_ = false;
 };
+
+using DirectionalMinTimeHeuristic = BasicDirectionalMinTimeHeuristic<FreeSpace>;
 
 }  // namespace sbmpo::spacecraft
