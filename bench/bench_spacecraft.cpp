@@ -86,7 +86,7 @@ void BM_HeuristicMinDistance(benchmark::State& state) {
 BENCHMARK(BM_HeuristicMinDistance);
 
 void BM_HeuristicMinFuel(benchmark::State& state) {
-  run_heuristic(state, sc::MinFuelHeuristic(sc::GoalRegion{}));
+  run_heuristic(state, sc::MinFuelL2Heuristic(sc::GoalRegion{}));
 }
 BENCHMARK(BM_HeuristicMinFuel);
 

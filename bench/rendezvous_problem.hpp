@@ -177,7 +177,7 @@ class SbmpoRendezvous {
   }
   //! The spheres as the sampler's detour hints, inflated for the chaser and the margin.
   void set_hints() {
-    std::vector<sc::GuidanceLaws::Hint> hints;
+    std::vector<sc::GuidanceHint> hints;
     const double inflate = 0.5 * s_.vehicle.size_m.norm() + s_.clearance_m;
     for (const Sphere& b : s_.spheres) hints.push_back({b.centre_m, b.radius_m + inflate});
     planner_->set_obstacle_hints(hints);

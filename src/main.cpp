@@ -41,6 +41,7 @@
 #include "sbmpo/io/summary_json.hpp"
 #include "sbmpo/io/text.hpp"
 #include "sbmpo/io/trajectory_csv.hpp"
+#include "sbmpo/spacecraft/problem_planner.hpp"
 #include "sbmpo/spacecraft/rendezvous.hpp"
 #include "sbmpo/version.hpp"
 
@@ -49,7 +50,7 @@ namespace {
 namespace io = sbmpo::io;
 namespace sc = sbmpo::spacecraft;
 using Clock = std::chrono::steady_clock;
-using Planner = sc::RendezvousPlanner<sbmpo::app::Environment>;
+using Planner = sc::ProblemPlanner<sbmpo::app::Environment>;
 
 constexpr int kExitSolved = 0;
 constexpr int kExitNoSolution = 1;
@@ -179,8 +180,6 @@ void charge_load_time(sc::Problem& p, Clock::time_point start) {
 //! What the library's facade does not fly yet, said once per scenario (not an error).
 std::vector<std::string> notes_for(const io::LoadedScenario& s) {
   std::vector<std::string> notes;
-  if (s.problem.dynamics.model != sc::DynamicsChoice::Model::FreeSpace)
-    notes.push_back(s.file + ": dynamics: parsed and reported, but this planner version integrates free space");
   if (s.problem.approach.enabled)
     notes.push_back(s.file + ": approach: parsed and validated, but this planner version does not enforce the rules");
   if (s.closed_loop) notes.push_back(s.file + ": closed_loop: parsed and validated; the closed-loop simulator is not part of this version");

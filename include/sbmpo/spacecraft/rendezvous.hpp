@@ -34,20 +34,6 @@
 
 namespace sbmpo::spacecraft {
 
-//! Delta-v lower bound (m/s) for the fuel objective: the velocity change still needed,
-//! |v_goal - v|. Admissible for DeltaVCost with either norm (|R u|₂ = |u|₂ <= |u|₁).
-class MinFuelHeuristic {
- public:
-  MinFuelHeuristic() = default;
-  explicit MinFuelHeuristic(const GoalRegion& g) : goal_v_(g.velocity_mps) {}
-  double operator()(const State& x) const noexcept {
-    return (goal_v_ - x.segment<3>(kVel)).norm();
-  }
-
- private:
-  Eigen::Vector3d goal_v_ = Eigen::Vector3d::Zero();
-};
-
 //! Grid policy: cells double in size each time the distance to the goal doubles beyond
 //! `base_m` (level floor(log2(d / base_m)), at most `max_level`); base_m <= 0: uniform.
 struct GoalDistanceLevels {
@@ -70,14 +56,16 @@ class RendezvousPlanner {
  public:
   using Model = SpacecraftModel<Checker, Dynamics>;
   using ResultType = Result<State, Control>;
+  using Sampler = BasicRendezvousSampler<Dynamics>;
   template <class H, class C>
-  using PlannerT = Planner<State, Control, Model, H, GoalRegion, C, RendezvousSampler,
+  using PlannerT = Planner<State, Control, Model, H, GoalRegion, C, Sampler,
                            RendezvousConnector, GoalDistanceLevels>;
-  using TimeHeuristic = DirectionalMinTimeHeuristic;
-  using DistanceHeuristic = TimeRegularizedHeuristic<MinDistanceHeuristic>;
+  using TimeBound = BasicMinTimeHeuristic<Dynamics>;
+  using TimeHeuristic = BasicDirectionalMinTimeHeuristic<Dynamics>;
+  using DistanceHeuristic = TimeRegularizedHeuristic<BasicMinDistanceHeuristic<Dynamics>, TimeBound>;
   using DistanceCost = TimeRegularizedCost<PathLengthCost>;
-  using FuelHeuristic = TimeRegularizedHeuristic<MinFuelHeuristic>;
-  using FuelCost = TimeRegularizedCost<DeltaVCost>;
+  using FuelHeuristic = TimeRegularizedHeuristic<BasicMinFuelHeuristic<Dynamics, DeltaVNorm::L2>, TimeBound>;
+  using FuelCost = TimeRegularizedCost<DeltaVL2Cost>;
 
   //! Build the planner for `settings` (allocates, or reuses what an earlier configure()
   //! reserved). Returns InvalidParameters when the settings, the goal or the spacecraft are
@@ -88,6 +76,7 @@ class RendezvousPlanner {
     craft_ = craft;
     goal_ = goal;
     settings_ = s;
+    dynamics_ = dynamics;
     active_ = Active::None;
     last_status_ = Status::InvalidParameters;
     invalid_ = craft.validate();
@@ -115,7 +104,7 @@ class RendezvousPlanner {
     so.max_step_s = s.step_s;
     so.min_step_s = s.min_step_s;
     so.step_fraction = s.step_fraction;
-    RendezvousSampler sampler(craft, so);
+    Sampler sampler(craft, so, dynamics);
     ConnectorOptions co;
     co.objective = s.objective;
     co.segment_s = s.step_s;
@@ -151,16 +140,19 @@ class RendezvousPlanner {
 
   //! Configure for a whole Problem with the obstacle environment `checker` built from it
   //! (allocates). Returns the offending field, named as the YAML names it.
-  ProblemError configure(const Problem& problem, Checker checker) {
+  //! The dynamics are the facade's own (`dynamics`); ProblemPlanner chooses the facade from
+  //! Problem::dynamics.
+  ProblemError configure(const Problem& problem, Checker checker, const Dynamics& dynamics = Dynamics{}) {
     if (ProblemError e = problem.validate()) return e;
-    const Status st = configure(problem.spacecraft, problem.goal, std::move(checker), problem.planner);
+    const Status st =
+        configure(problem.spacecraft, problem.goal, std::move(checker), problem.planner, dynamics);
     last_status_ = st;
     if (st == Status::OutOfMemory)
       return ProblemError{"planner.max_nodes", "cannot reserve the search memory for this many nodes"};
     if (st != Status::Ok)
       return ProblemError{std::string("planner.") + (invalid_ ? invalid_ : "?"), "is not usable"};
     start_ = problem.start;
-    std::vector<GuidanceLaws::Hint> hints;
+    std::vector<GuidanceHint> hints;
     const double inflate = 0.5 * problem.spacecraft.size_m.norm() + problem.planner.clearance_m;
     for (const Obstacle& o : problem.obstacles) {
       const BoundingSphere b = bounding_sphere(o.shape);
@@ -170,7 +162,7 @@ class RendezvousPlanner {
     return {};
   }
   //! The obstacles the sampler's detour aims go around (guidance/samplers.hpp); allocates.
-  void set_obstacle_hints(const std::vector<GuidanceLaws::Hint>& hints) {
+  void set_obstacle_hints(const std::vector<GuidanceHint>& hints) {
     visit_void([&](auto& pl) { pl.sampler().set_obstacle_hints(hints); });
   }
   //! Plan from the configured Problem's start.
@@ -263,28 +255,31 @@ class RendezvousPlanner {
 
   //! The minimum-time heuristic: directional translation bound, geodesic attitude bound.
   TimeHeuristic time_heuristic(const GoalRegion& goal) const noexcept {
-    return TimeHeuristic(craft_, goal, AttitudeBound::Geodesic);
+    TimeHeuristic h(craft_, goal, AttitudeBound::Geodesic, dynamics_);
+    h.set_local_widening(settings_.heuristic_local_widening);
+    return h;
   }
-  //! The admissible time bound the regularised objectives add (the same heuristic).
-  MinTimeHeuristic time_bound(const GoalRegion& goal) const noexcept {
+  //! The admissible time bound the regularised objectives add.
+  TimeBound time_bound(const GoalRegion& goal) const noexcept {
     MinTimeOptions o;
     o.attitude = AttitudeBound::Geodesic;
-    return MinTimeHeuristic(craft_, goal, o);
+    return TimeBound(craft_, goal, o, dynamics_);
   }
   DistanceHeuristic distance_heuristic(const GoalRegion& goal) const noexcept {
     MinDistanceOptions md;
     md.assume_aligned = settings_.heuristic_assume_aligned;
-    return DistanceHeuristic{MinDistanceHeuristic(craft_, goal, md), time_bound(goal),
-                             settings_.distance_time_weight_mps};
+    return DistanceHeuristic{BasicMinDistanceHeuristic<Dynamics>(craft_, goal, md, dynamics_),
+                             time_bound(goal), settings_.distance_time_weight_mps};
   }
   DistanceCost distance_cost() const noexcept {
     return DistanceCost{PathLengthCost{}, settings_.distance_time_weight_mps};
   }
   FuelHeuristic fuel_heuristic(const GoalRegion& goal) const noexcept {
-    return FuelHeuristic{MinFuelHeuristic(goal), time_bound(goal), settings_.fuel_time_weight_mps2};
+    return FuelHeuristic{BasicMinFuelHeuristic<Dynamics, DeltaVNorm::L2>(goal, dynamics_),
+                         time_bound(goal), settings_.fuel_time_weight_mps2};
   }
   FuelCost fuel_cost() const noexcept {
-    return FuelCost{DeltaVCost(craft_.mass_kg, DeltaVCost::Norm::L2), settings_.fuel_time_weight_mps2};
+    return FuelCost{DeltaVL2Cost(craft_.mass_kg), settings_.fuel_time_weight_mps2};
   }
 
   //! Create the planner of this objective once; later, hand it the new parts and parameters so
@@ -333,6 +328,7 @@ class RendezvousPlanner {
   }
 
   SpacecraftParams craft_{};
+  Dynamics dynamics_{};
   GoalRegion goal_{};
   RendezvousSettings settings_{};
   State start_ = State::Zero();

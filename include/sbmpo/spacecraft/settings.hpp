@@ -68,6 +68,10 @@ struct RendezvousSettings {
   //! Heuristic acceleration bounds of the body aligned with the target frame (tighter, but only
   //! near-optimistic when the body rotates; see MinTimeOptions / MinDistanceOptions).
   bool heuristic_assume_aligned = false;
+  //! Under HCW, widen the minimum-time bound by the natural acceleration at the state itself
+  //! (true: tight, a measured overestimate, see directional_time.hpp) or by its worst case over
+  //! all the chaser could reach in the time (false: admissible, and much weaker).
+  bool heuristic_local_widening = true;
   //! Price on time added to the path-length objective, m per s (guidance/time_regularized.hpp):
   //! makes rotating and waiting cost something, so the attitude goal is aimed for.
   double distance_time_weight_mps = 0.01;

@@ -602,7 +602,7 @@ inline void read_planner(const Reader& rd, const Item& it, spacecraft::Rendezvou
                      "goal_check_on_generation", "analytic_connection", "connect_every",
                      "improve_iterations", "improve_until_time_budget", "restart_on_improvement",
                      "final_weight", "guided_samples", "aim_offset", "min_step_s", "step_fraction",
-                     "grid_coarsening_m", "max_grid_level", "heuristic_assume_aligned",
+                     "grid_coarsening_m", "max_grid_level", "heuristic_assume_aligned", "heuristic_local_widening",
                      "distance_time_weight_mps", "fuel_time_weight_mps2", "synchronize_axes",
                      "connect_max_distance_m", "cruise_speed_mps", "substeps",
                      "max_angular_rate_deg_s"});
@@ -673,6 +673,8 @@ inline void read_planner(const Reader& rd, const Item& it, spacecraft::Rendezvou
     p.max_grid_level = static_cast<int>(rd.integer(c, 0, 30));
   if (const Item c = rd.child(it, "heuristic_assume_aligned"); Reader::present(c))
     p.heuristic_assume_aligned = rd.boolean(c);
+  if (const Item c = rd.child(it, "heuristic_local_widening"); Reader::present(c))
+    p.heuristic_local_widening = rd.boolean(c);
   if (const Item c = rd.child(it, "distance_time_weight_mps"); Reader::present(c))
     p.distance_time_weight_mps = rd.non_negative(c);
   if (const Item c = rd.child(it, "fuel_time_weight_mps2"); Reader::present(c))

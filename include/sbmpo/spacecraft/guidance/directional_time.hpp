@@ -84,6 +84,10 @@ class BasicDirectionalMinTimeHeuristic {
     if constexpr (!Dynamics::kRotatingFrame) {
       return t0;
     } else {
+      if (local_) {  // bounded overestimate: widen by the natural acceleration here and now
+        const double widened = accel_ + dynamics_.natural_acceleration_mps2(r, v).norm();
+        return directional_min_time_s(r, v, goal_r_, goal_v_, widened);
+      }
       if (!reach_.valid) return 0.0;
       double range, speed;
       reach_.over_time(r.norm(), v.norm(), accel_, t0, range, speed);
@@ -97,10 +101,14 @@ class BasicDirectionalMinTimeHeuristic {
     return std::fmax(t, attitude_.attitude_time_s(x));
   }
   double accel_bound_mps2() const noexcept { return accel_; }
+  //! true: under a rotating frame, widen the bound by the natural acceleration at the state
+  //! itself instead of its worst case over the reachable region (tighter; not admissible).
+  void set_local_widening(bool local) noexcept { local_ = local; }
 
  private:
   Eigen::Vector3d goal_r_, goal_v_;
   double accel_ = 0.0;
+  bool local_ = false;
   Dynamics dynamics_;
   detail::NaturalReach reach_;
   BasicMinTimeHeuristic<Dynamics> attitude_;

@@ -45,6 +45,7 @@
 #include "sbmpo/models/bang_bang.hpp"
 #include "sbmpo/samplers.hpp"
 #include "sbmpo/spacecraft/attitude.hpp"
+#include "sbmpo/spacecraft/dynamics/free_space.hpp"
 #include "sbmpo/spacecraft/goal.hpp"
 #include "sbmpo/spacecraft/params.hpp"
 #include "sbmpo/spacecraft/settings.hpp"
@@ -60,12 +61,16 @@ enum class GuidanceLaw {
 
 //! The control of the goal-directed laws (file comment) at state x for an edge of dt seconds.
 //! `torque_scale` in [0, 1] scales the attitude command. Allocation-free; the result lies in
-//! the thrust and torque boxes of `p`.
-class GuidanceLaws {
+//! the thrust and torque boxes of `p`. Under a dynamics policy with natural accelerations
+//! (HCW), the laws plan the relative motion as if free and the thrust cancels the natural
+//! acceleration at the edge's start (feedback linearisation); the search corrects the rest.
+template <class Dynamics = FreeSpace>
+class BasicGuidanceLaws {
  public:
-  GuidanceLaws() : GuidanceLaws(SpacecraftParams{}) {}
-  explicit GuidanceLaws(const SpacecraftParams& p) noexcept
-      : umax_(p.max_thrust_N), taumax_(p.max_torque_Nm), J_(p.inertia_kgm2), mass_(p.mass_kg) {
+  BasicGuidanceLaws() : BasicGuidanceLaws(SpacecraftParams{}) {}
+  explicit BasicGuidanceLaws(const SpacecraftParams& p, const Dynamics& dynamics = Dynamics{}) noexcept
+      : umax_(p.max_thrust_N), taumax_(p.max_torque_Nm), J_(p.inertia_kgm2), mass_(p.mass_kg),
+        dynamics_(dynamics) {
     Jinv_ = J_.inverse();
     // Per-axis angular acceleration a body axis can always have: tau_i / J_ii (diagonal part).
     for (int i = 0; i < 3; ++i) alpha_[i] = taumax_[i] / J_(i, i);
@@ -132,6 +137,8 @@ class GuidanceLaws {
     Eigen::Vector3d acc = (to_aim * (speed / la) - x.segment<3>(kVel)) / std::fmax(dt, 1e-9);
     const double n = acc.norm();
     if (n > accel_) acc *= accel_ / n;
+    if constexpr (Dynamics::kRotatingFrame)
+      acc -= dynamics_.natural_acceleration_mps2(r, x.segment<3>(kVel));
     Eigen::Vector3d f_B = rotation_matrix(x.segment<4>(kQuat)).transpose() * (mass_ * acc);
     u.segment<3>(kThrust) = f_B * box_scale(f_B, umax_);
     return u;
@@ -156,9 +163,11 @@ class GuidanceLaws {
   Control control(const State& x, double dt, GuidanceLaw law, double torque_scale,
                   double aim_offset = 0.0, double aim_angle_rad = 0.0) const noexcept {
     Control u = Control::Zero();
-    const Eigen::Vector3d a_T =
+    Eigen::Vector3d a_T =
         law == GuidanceLaw::PerAxisBangBang ? bang_bang_accel(x, dt)
                                             : line_accel(x, dt, aim_offset, aim_angle_rad);
+    if constexpr (Dynamics::kRotatingFrame)
+      a_T -= dynamics_.natural_acceleration_mps2(x.segment<3>(kPos), x.segment<3>(kVel));
     const Quat q = x.segment<4>(kQuat);
     Eigen::Vector3d f_B = rotation_matrix(q).transpose() * (mass_ * a_T);
     u.segment<3>(kThrust) = f_B * box_scale(f_B, umax_);
@@ -250,9 +259,14 @@ class GuidanceLaws {
   Eigen::Vector3d alpha_ = Eigen::Vector3d::Zero();
   double mass_ = 100.0;
   double accel_ = 0.01;
+  Dynamics dynamics_{};
   GoalRegion goal_{};
   std::vector<Hint> hints_;
 };
+
+using GuidanceLaws = BasicGuidanceLaws<FreeSpace>;
+//! The obstacle hint type (independent of the dynamics).
+using GuidanceHint = BasicGuidanceLaws<FreeSpace>::Hint;
 
 //! Settings of RendezvousSampler (the `planner:` keys of the same names).
 struct SamplerOptions {
@@ -268,24 +282,31 @@ struct SamplerOptions {
 
 //! The sampler of the rendezvous facade (file comment); meets the Sampler interface of
 //! concepts.hpp with chosen durations.
-class RendezvousSampler {
+template <class Dynamics = FreeSpace>
+class BasicRendezvousSampler {
  public:
-  RendezvousSampler() : RendezvousSampler(SpacecraftParams{}, SamplerOptions{}) {}
-  RendezvousSampler(const SpacecraftParams& p, const SamplerOptions& o)
+  BasicRendezvousSampler() : BasicRendezvousSampler(SpacecraftParams{}, SamplerOptions{}) {}
+  BasicRendezvousSampler(const SpacecraftParams& p, const SamplerOptions& o,
+                         const Dynamics& dynamics = Dynamics{})
       : opt_(o),
-        laws_(p),
+        laws_(p, dynamics),
         uniform_(lower(p), upper(p)),
         halton_(lower(p), upper(p)),
         corners_(make_corners(p)) {}
 
   void set_goal(const GoalRegion& g) noexcept { laws_.set_goal(g); }
-  void set_obstacle_hints(const std::vector<GuidanceLaws::Hint>& hints) { laws_.set_obstacle_hints(hints); }
+  void set_obstacle_hints(const std::vector<GuidanceHint>& hints) {
+    std::vector<typename BasicGuidanceLaws<Dynamics>::Hint> h;
+    h.reserve(hints.size());
+    for (const GuidanceHint& g : hints) h.push_back({g.center_m, g.radius_m});
+    laws_.set_obstacle_hints(h);
+  }
   void reset(std::uint64_t seed) noexcept {
     uniform_.reset(seed);
     halton_.reset(seed);
   }
   const SamplerOptions& options() const noexcept { return opt_; }
-  const GuidanceLaws& laws() const noexcept { return laws_; }
+  const BasicGuidanceLaws<Dynamics>& laws() const noexcept { return laws_; }
 
   //! The edge duration from x (file comment).
   double step_s(const State& x) const noexcept {
@@ -364,12 +385,14 @@ class RendezvousSampler {
   }
 
   SamplerOptions opt_;
-  GuidanceLaws laws_;
+  BasicGuidanceLaws<Dynamics> laws_;
   UniformBoxSampler<Control> uniform_;
   HaltonSampler<Control> halton_;
   std::vector<Control> corners_;
   std::uint32_t last_node_ = 0xFFFFFFFFu;
   double last_dt_ = 0.0;
 };
+
+using RendezvousSampler = BasicRendezvousSampler<FreeSpace>;
 
 }  // namespace sbmpo::spacecraft

@@ -28,12 +28,13 @@ struct TimeRegularizedCost {
   }
 };
 
-//! h = base heuristic + per_s × time bound (MinTimeHeuristic, attitude by the admissible
-//! geodesic bound, so the sum stays admissible for TimeRegularizedCost).
-template <class Heuristic>
+//! h = base heuristic + per_s × time bound (an admissible minimum-time heuristic, e.g.
+//! BasicMinTimeHeuristic with the geodesic attitude bound, so the sum stays admissible for
+//! TimeRegularizedCost).
+template <class Heuristic, class TimeBound = MinTimeHeuristic>
 struct TimeRegularizedHeuristic {
   Heuristic base{};
-  MinTimeHeuristic time{};
+  TimeBound time{};
   double per_s = 0.0;
   double operator()(const State& x) const noexcept {
     const double b = base(x);
