@@ -4,7 +4,8 @@ include(SbmpoWarnings)
 
 # One executable per test source. Folders map to the targets the tests need:
 #   core/       sbmpo::sbmpo only (Eigen)        spacecraft/  sbmpo::sbmpo only
-#   fcl/        sbmpo::fcl                       cli/         the sbmpo-plan binary
+#   constraints/ sbmpo::sbmpo only (obstacles)   fcl/         sbmpo::fcl (FCL as the reference)
+#   cli/        the sbmpo-plan binary
 function(sbmpo_add_gtest src)
   cmake_parse_arguments(A "" "" "LIBS" ${ARGN})
   get_filename_component(name ${src} NAME_WE)
@@ -21,7 +22,8 @@ endfunction()
 
 file(GLOB SBMPO_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 file(GLOB SBMPO_SC_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/spacecraft/*.cpp)
-foreach(t ${SBMPO_CORE_TESTS} ${SBMPO_SC_TESTS})
+file(GLOB SBMPO_CONSTRAINT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/constraints/*.cpp)
+foreach(t ${SBMPO_CORE_TESTS} ${SBMPO_SC_TESTS} ${SBMPO_CONSTRAINT_TESTS})
   sbmpo_add_gtest(${t})
 endforeach()
 

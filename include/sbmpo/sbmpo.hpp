@@ -4,6 +4,7 @@
 //! include "sbmpo/spacecraft/..." for them.
 
 #include "sbmpo/concepts.hpp"
+#include "sbmpo/constraints.hpp"
 #include "sbmpo/costs.hpp"
 #include "sbmpo/goals.hpp"
 #include "sbmpo/implicit_grid.hpp"

@@ -39,13 +39,9 @@
 
 #include <Eigen/Core>
 
-namespace sbmpo::spacecraft {
+#include "sbmpo/spacecraft/constraints/obstacles/triangle_mesh.hpp"
 
-//! An indexed triangle soup in the mesh's own frame and units.
-struct TriangleMesh {
-  std::vector<Eigen::Vector3d> vertices;                ///< vertex positions
-  std::vector<std::array<std::uint32_t, 3>> triangles;  ///< indices into `vertices`
-};
+namespace sbmpo::spacecraft {
 
 namespace detail::mesh_io {
 

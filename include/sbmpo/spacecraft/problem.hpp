@@ -22,10 +22,7 @@
 
 #include "sbmpo/spacecraft/attitude.hpp"
 #include "sbmpo/spacecraft/constraints/approach.hpp"
-#include "sbmpo/spacecraft/constraints/obstacles/box.hpp"
-#include "sbmpo/spacecraft/constraints/obstacles/cylinder.hpp"
-#include "sbmpo/spacecraft/constraints/obstacles/mesh.hpp"
-#include "sbmpo/spacecraft/constraints/obstacles/sphere.hpp"
+#include "sbmpo/spacecraft/constraints/obstacles/kinds.hpp"
 #include "sbmpo/spacecraft/goal.hpp"
 #include "sbmpo/spacecraft/params.hpp"
 #include "sbmpo/spacecraft/settings.hpp"
@@ -62,9 +59,9 @@ inline double mean_motion_for_altitude_radps(double altitude_km) noexcept {
   return std::sqrt(kEarthMuKm3ps2 / (a * a * a));
 }
 
-//! Every obstacle kind a Problem can hold. One file per kind in constraints/obstacles/.
-using ObstacleShape =
-    std::variant<obstacles::Sphere, obstacles::Box, obstacles::Cylinder, obstacles::Mesh>;
+//! Every obstacle kind a Problem can hold: one file per kind in constraints/obstacles/, listed in
+//! obstacles/kinds.hpp (Sphere, Box, Cylinder, Mesh, in that order).
+using ObstacleShape = obstacles::SpecVariant<obstacles::Kinds>::type;
 
 //! One obstacle: its shape, and whether it is part of the target's body (checked without the
 //! clearance margin while the chaser is inside the approach corridor, so that it can dock).

@@ -1,20 +1,50 @@
 #pragma once
 //! @file imminent_collision.hpp
-//! Momentum-aware imminent-collision rule of the rendezvous paper, eq. (10). Eigen only.
+//! The momentum-aware imminent-collision rule of the rendezvous paper, eq. (10), and what sbmpo
+//! makes of it. Eigen only, allocation-free, noexcept.
 //!
-//! A vertex can be free of contact and still be doomed: if it moves toward an obstacle faster than
-//! it can brake, every child it generates ends up in collision. Eq. (10) rejects such a vertex
-//! up front. With `a` the deceleration the vehicle can always command (m/s^2), `d` the distance
-//! from the vehicle to the nearest obstacle surface (m) and `n` the unit vector toward that
-//! obstacle, the state is admissible while
+//! ### What the paper says
+//! "imminent collision detection is based on the vehicle's ability to decelerate prior to
+//! collision": a vertex is rejected when its speed toward its nearest obstacle exceeds
+//! v_max = sqrt(2 a d) (eq. 10; the stopping distance v^2 / (2 a), eq. 8), d the distance to the
+//! nearest obstacle. Taken literally that is neither of the two things a rule about doomed states
+//! can be: it prunes states that a swerve saves (a 0.6 m/s approach to a 0.3 m sphere 9.2 m away
+//! can go round it with 0.86 m to spare), and, looking only at the nearest obstacle, it keeps
+//! states that are doomed by another one.
 //!
-//!     v . n <= v_max = sqrt(2 a d)          (eq. 10; stopping distance v^2 / (2 a), eq. 8)
+//! ### What sbmpo implements: a pruning rule that is complete
+//! Eq. (10) is a *pruning heuristic*: its purpose is to spare the search the subtrees of
+//! vertices that cannot avoid a collision (the paper: "the number of nodes explored is
+//! reduced"). It is not a safety rule: a collision-free trajectory is the contact check's job,
+//! and the planner never needs the rule to be safe. What it must not do is prune a vertex that has
+//! a collision-free future, since that can only lose solutions. So sbmpo defines it as:
 //!
-//! Motion away from the obstacle or across it (v . n <= 0) is always admissible. The rule is a
-//! pruning rule: it never replaces the contact check, which is done separately.
+//!   A state x = (r0, v) is *doomed* by an obstacle O when there is a time t >= 0 at which every
+//!   position the vehicle can reach lies within delta of O, where the reachable positions at t
+//!   are the ball of radius a t^2 / 2 around the coasting point r0 + v t (a: the largest
+//!   acceleration any control gives, |u_max| / m), and delta = margin + the box's inscribed
+//!   radius (the box, at any attitude, contains that ball around its centre). Then every
+//!   trajectory from x comes within the margin of O at time t. With sd the signed distance to O:
 //!
-//! `sbmpo::spacecraft::FclEnvironment` applies it to the end state of each edge when its option
-//! `imminent_collision_decel_mps2` is positive. Any other environment can use the helpers below.
+//!     doomed  <=>  min over t >= 0 of  f(t) = sd(r0 + v t) + a t^2 / 2 - delta  <  0.
+//!
+//!   The field rejects the end state of a sampled edge when it is doomed by *any* obstacle.
+//!
+//! Properties (tested in tests/constraints/test_imminent_collision.cpp):
+//!  - complete: a rejected state has no collision-free continuation (in free space, with |u|
+//!    bounded as above); the rule never changes whether a problem is solvable;
+//!  - not conservative: a state can be doomed without being doomed by a single obstacle (two
+//!    obstacles closing every gap), and such states are kept, for the contact check to settle;
+//!  - eq. (10) is its necessary condition: f can be negative only if |v| > sqrt(2 a (sd0 - delta)),
+//!    and for a wide obstacle straight ahead (a wall) the two coincide, with a = a_max.
+//! f is convex for a convex obstacle (sd is convex, the rest is a convex quadratic); it is
+//! minimised by golden-section search on the only interval where it can be negative, and a state
+//! is rejected only at a time where f < 0 was evaluated, so no rounding or iteration cap can make
+//! the rule prune a savable state. For a mesh (not convex) the search is local: it may miss a
+//! doom, never invent one.
+//!
+//! The paper's literal form is kept below (`max_approach_speed_mps`,
+//! `violates_imminent_collision`) for callers that report it, e.g. a start state's approach speed.
 
 #include <algorithm>
 #include <cmath>
@@ -33,11 +63,10 @@ inline double max_approach_speed_mps(double distance_m, double decel_mps2) noexc
   return std::sqrt(2.0 * decel_mps2 * distance_m);
 }
 
-//! True when a vehicle with velocity `velocity_mps`, whose nearest obstacle lies `distance_m`
-//! away in the unit direction `direction`, violates eq. (10), i.e. approaches faster than
-//! sqrt(2 a d). Both vectors are in the same frame. `decel_mps2 <= 0` turns the rule off (false).
-//! A zero direction (no obstacle) never violates. The comparison is done on squares, so the
-//! speed exactly at the threshold is admissible.
+//! The paper's eq. (10) literally: true when a vehicle with velocity `velocity_mps`, whose
+//! nearest obstacle lies `distance_m` away in the unit direction `direction`, approaches faster
+//! than sqrt(2 a d). `decel_mps2 <= 0` turns it off. Not what the obstacle field applies (see
+//! the file comment); kept for reports.
 inline bool violates_imminent_collision(const Eigen::Vector3d& velocity_mps,
                                         const Eigen::Vector3d& direction, double distance_m,
                                         double decel_mps2) noexcept {
@@ -48,14 +77,66 @@ inline bool violates_imminent_collision(const Eigen::Vector3d& velocity_mps,
 }
 
 //! A deceleration the vehicle can produce along any target-frame direction whatever its
-//! attitude, for independent per-axis thrusters of `max_thrust_body_N` (each axis +/-F_i).
-//! The best thrust along a unit direction n_B is sum_i F_i |n_i| >= min_i F_i, so
-//! min_i F_i / m is a safe (attitude-free) value of `a` for eq. (10). Returns 0 for bad input.
+//! attitude, for independent per-axis thrusters of `max_thrust_body_N`: min_i F_i / m.
+//! Returns 0 for bad input.
 inline double conservative_decel_mps2(const Eigen::Vector3d& max_thrust_body_N,
                                       double mass_kg) noexcept {
   if (!(mass_kg > 0.0) || !max_thrust_body_N.allFinite()) return 0.0;
-  const double f = max_thrust_body_N.cwiseAbs().minCoeff();
-  return f / mass_kg;
+  return max_thrust_body_N.cwiseAbs().minCoeff() / mass_kg;
+}
+
+//! The largest acceleration any control in the thrust box gives, |F| / m (m/s^2): the radius
+//! rate of the reachable set in the doomed-state test. Returns 0 for bad input.
+inline double max_acceleration_mps2(const Eigen::Vector3d& max_thrust_body_N,
+                                    double mass_kg) noexcept {
+  if (!(mass_kg > 0.0) || !max_thrust_body_N.allFinite()) return 0.0;
+  return max_thrust_body_N.norm() / mass_kg;
+}
+
+//! Whether (r0, v) is doomed by one obstacle (file comment). `sd(p)` is the obstacle's signed
+//! distance at a target-frame point (an upper bound of it is also sound), `accel_mps2` = a,
+//! `delta_m` = margin + the box's inscribed radius, `radius_m` a bound on the obstacle's
+//! circumradius about any of its points (its bounding-sphere diameter will do; the bounding
+//! radius for convex solids). At most `iterations` + 3 evaluations of sd.
+template <class SignedDistance>
+bool doomed_by_obstacle(SignedDistance&& sd, const Eigen::Vector3d& r0_m,
+                        const Eigen::Vector3d& v_mps, double accel_mps2, double delta_m,
+                        double radius_m, int iterations = 40) noexcept {
+  const double a = accel_mps2;
+  const double v = v_mps.norm();
+  if (!(a > 0.0) || !(v > 0.0) || !std::isfinite(v)) return false;  // at rest: nothing to brake
+  const auto f = [&](double t) noexcept { return sd(r0_m + t * v_mps) + 0.5 * a * t * t - delta_m; };
+  const double f0 = f(0.0);
+  if (f0 < 0.0) return true;  // already within the margin: the contact check says so too
+  // sd(r0 + v t) >= sd0 - v t, so f < 0 only where a t^2/2 - v t + f0 < 0 (eq. 10's condition),
+  const double disc = v * v - 2.0 * a * f0;
+  if (!(disc > 0.0)) return false;
+  const double root = std::sqrt(disc);
+  double lo = std::max(0.0, (v - root) / a);
+  // ... and only while the reachable ball fits inside the grown obstacle.
+  double hi = std::min((v + root) / a, std::sqrt(2.0 * (delta_m + std::max(radius_m, 0.0)) / a));
+  if (!(lo < hi)) return false;
+  if (f(lo) < 0.0 || f(hi) < 0.0) return true;
+  constexpr double kInvPhi = 0.6180339887498949;
+  double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
+  double f1 = f(x1), f2 = f(x2);
+  for (int i = 0; i < iterations; ++i) {
+    if (f1 < 0.0 || f2 < 0.0) return true;
+    if (f1 <= f2) {
+      hi = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = hi - kInvPhi * (hi - lo);
+      f1 = f(x1);
+    } else {
+      lo = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = lo + kInvPhi * (hi - lo);
+      f2 = f(x2);
+    }
+  }
+  return f1 < 0.0 || f2 < 0.0;
 }
 
 }  // namespace sbmpo::spacecraft

@@ -53,9 +53,19 @@ namespace sbmpo::spacecraft {
 //!   bool state_valid(const State& x) const;                               // x admissible?
 //!   bool edge_valid(const State& from, const State& to, double dt_s) const;  // whole edge,
 //!                                                                          // `to` included
+//!   // Optional: the geometric test alone, without pruning rules such as eq. (10); used for
+//!   // analytic connections (propagate_connection). Absent: edge_valid is used.
+//!   bool edge_collision_free(const State& from, const State& to, double dt_s) const;
+//!   // Optional: the same two with the edge's control u (body thrust, N, then torque, N m),
+//!   // for rules that depend on it (thruster plumes) or bounds that tighten with it. When
+//!   // present, propagate() and propagate_connection() call these instead.
+//!   bool edge_valid(const State& from, const Control& u, const State& to, double dt_s) const;
+//!   bool edge_collision_free(const State& from, const Control& u, const State& to,
+//!                            double dt_s) const;
 //! };
 //! @endcode
-//! Both should be noexcept and must not allocate: they run in the planner's inner loop.
+//! All should be noexcept and must not allocate: they run in the planner's inner loop.
+//! sbmpo::AllOf (sbmpo/constraints.hpp) combines several checkers into one.
 struct NoObstacles {
   bool state_valid(const State&) const noexcept { return true; }
   bool edge_valid(const State&, const State&, double) const noexcept { return true; }
@@ -74,6 +84,19 @@ template <class E>
 struct has_edge_collision_free<E, std::void_t<decltype(static_cast<bool>(std::declval<const E&>().edge_collision_free(
                                       std::declval<const State&>(), std::declval<const State&>(), 0.0)))>>
     : std::true_type {};
+template <class E, class = void>
+struct has_edge_valid_u : std::false_type {};
+template <class E>
+struct has_edge_valid_u<E, std::void_t<decltype(static_cast<bool>(std::declval<const E&>().edge_valid(
+                               std::declval<const State&>(), std::declval<const Control&>(),
+                               std::declval<const State&>(), 0.0)))>> : std::true_type {};
+template <class E, class = void>
+struct has_edge_collision_free_u : std::false_type {};
+template <class E>
+struct has_edge_collision_free_u<
+    E, std::void_t<decltype(static_cast<bool>(std::declval<const E&>().edge_collision_free(
+           std::declval<const State&>(), std::declval<const Control&>(),
+           std::declval<const State&>(), 0.0)))>> : std::true_type {};
 template <class E, class = void>
 struct has_edge_valid : std::false_type {};
 template <class E>
@@ -255,7 +278,11 @@ class SpacecraftModel {
     if (error_ != nullptr) return false;
     next = step(x, u, dt_s);
     if (options_.check_finite && !next.allFinite()) return false;
-    return static_cast<bool>(checker_.edge_valid(x, next, dt_s));
+    if constexpr (detail::has_edge_valid_u<Checker>::value) {
+      return static_cast<bool>(checker_.edge_valid(x, u, next, dt_s));
+    } else {
+      return static_cast<bool>(checker_.edge_valid(x, next, dt_s));
+    }
   }
 
   //! Optional Model member used by the planner for analytic connections: like propagate(), but
@@ -263,7 +290,12 @@ class SpacecraftModel {
   //! imminent-collision rule of eq. (10), which is about vertices still to be expanded.
   bool propagate_connection(const State& x, const Control& u, double dt_s,
                             State& next) const noexcept {
-    if constexpr (detail::has_edge_collision_free<Checker>::value) {
+    if constexpr (detail::has_edge_collision_free_u<Checker>::value) {
+      if (error_ != nullptr) return false;
+      next = step(x, u, dt_s);
+      if (options_.check_finite && !next.allFinite()) return false;
+      return static_cast<bool>(checker_.edge_collision_free(x, u, next, dt_s));
+    } else if constexpr (detail::has_edge_collision_free<Checker>::value) {
       if (error_ != nullptr) return false;
       next = step(x, u, dt_s);
       if (options_.check_finite && !next.allFinite()) return false;
