@@ -113,7 +113,12 @@ template <class... Checkers>
 class AllOf {
  public:
   AllOf() = default;
-  explicit AllOf(Checkers... parts) : parts_(std::move(parts)...) {}
+  //! One argument per part, in order (copied or moved into place).
+  template <class First, class... Rest,
+            class = std::enable_if_t<1 + sizeof...(Rest) == sizeof...(Checkers) &&
+                                     !std::is_same_v<std::decay_t<First>, AllOf>>>
+  explicit AllOf(First&& first, Rest&&... rest)
+      : parts_(std::forward<First>(first), std::forward<Rest>(rest)...) {}
 
   template <std::size_t I>
   const auto& get() const noexcept {
