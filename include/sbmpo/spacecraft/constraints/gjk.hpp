@@ -64,8 +64,14 @@ inline bool closest_and_reduce(Eigen::Vector3d* pts, int& n, Eigen::Vector3d& v)
     n = m;
     return true;
   }
-  // n == 4: the faces the origin lies outside of (opposite their fourth vertex).
+  // n == 4: the faces the origin lies outside of (opposite their fourth vertex). A flat
+  // tetrahedron (volume below 1e-9 of its edge cube) cannot be trusted to contain the origin:
+  // then every face is tried and the nearest wins.
   static constexpr int kFace[4][4] = {{0, 1, 2, 3}, {0, 1, 3, 2}, {0, 2, 3, 1}, {1, 2, 3, 0}};
+  const Eigen::Vector3d e1 = pts[1] - pts[0], e2 = pts[2] - pts[0], e3 = pts[3] - pts[0];
+  const double edge = std::max({e1.norm(), e2.norm(), e3.norm(), (pts[2] - pts[1]).norm(),
+                                (pts[3] - pts[1]).norm(), (pts[3] - pts[2]).norm()});
+  const bool flat = !(std::fabs(e1.cross(e2).dot(e3)) > 1e-9 * edge * edge * edge);
   double best = kInf;
   int best_face = -1, best_mask = 0;
   Eigen::Vector3d best_v = Eigen::Vector3d::Zero();
@@ -76,7 +82,7 @@ inline bool closest_and_reduce(Eigen::Vector3d* pts, int& n, Eigen::Vector3d& v)
     const Eigen::Vector3d nrm = (b - a).cross(c - a);
     const double sp = -nrm.dot(a);
     const double sd = nrm.dot(pts[f[3]] - a);
-    if (sp * sd > 0.0) continue;  // the origin is on the inner side of this face
+    if (!flat && sp * sd > 0.0) continue;  // the origin is on the inner side of this face
     int mask = 0;
     const Eigen::Vector3d q = closest_on_triangle(o, a, b, c, mask);
     const double d2 = q.squaredNorm();
@@ -120,6 +126,7 @@ GjkResult gjk_distance(const SupportA& sa, const SupportB& sb, Eigen::Vector3d d
     if (!work.spend(1)) break;
     const double vv = v.squaredNorm();
     if (!(vv > kTiny2)) {
+      if (res.lower > 0.0) return res;
       res.contact = true;
       res.lower = kContact;
       res.upper = 0.0;
@@ -136,6 +143,7 @@ GjkResult gjk_distance(const SupportA& sa, const SupportB& sb, Eigen::Vector3d d
     pts[n++] = w;
     Eigen::Vector3d v_new;
     if (!detail::gjk::closest_and_reduce(pts, n, v_new)) {
+      if (res.lower > 0.0) return res;  // separation already proven: rounding, not contact
       res.contact = true;
       res.lower = kContact;
       res.upper = 0.0;
