@@ -8,7 +8,7 @@
 //    bounds and exact edge checks.
 // 2. 6-DOF rendezvous, scenarios (a) and (b) of rendezvous_problem.hpp: sbmpo (RendezvousPlanner
 //    facade) and OMPL control SST, RRT and KPIECE1 (projection onto position). OMPL propagates
-//    with the very model sbmpo plans with (SpacecraftModel<FclEnvironment>::propagate: RK4, the
+//    with the very model sbmpo plans with (SpacecraftModel<ObstacleField>::propagate: RK4, the
 //    same step, the same obstacle and eq. (10) checks) and has the same goal region.
 //
 // Each OMPL run stops at its first exact solution or at its time budget. Writes OMPL benchmark
@@ -768,7 +768,7 @@ int main(int argc, char** argv) {
     e.setup = bench::format(
         "Scenario %s of bench/rendezvous_problem.hpp (mirrors examples/scenarios/paper-*.yaml): start "
         "(-101.0,-87.5,-111.2) m at rest, yaw/pitch/roll (-45,-25,0) deg; goal origin at rest, aligned; "
-        "tolerances 2 m, 0.1 m/s, 10 deg, 1 deg/s; %zu spheres; step %g s (RK4); FclEnvironment, 0.5 m "
+        "tolerances 2 m, 0.1 m/s, 10 deg, 1 deg/s; %zu spheres; step %g s (RK4); ObstacleField, 0.5 m "
         "margin, eq. (10).\nOMPL: SE: R3 x R3 x SO3 x R3, weights 1/20/11.5/115; same propagate() and checks.\n",
         s.name.c_str(), s.spheres.size(), s.settings.step_s);
     e.seed = 1;

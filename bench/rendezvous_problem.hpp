@@ -2,7 +2,7 @@
 //! @file rendezvous_problem.hpp
 //! The 6-DOF rendezvous problems the benchmarks plan, and how sbmpo plans them. This is the one
 //! place where the bench programs touch the spacecraft headers (the RendezvousPlanner facade and
-//! FclEnvironment), so a change there is absorbed here.
+//! ObstacleField), so a change there is absorbed here.
 //!
 //! The scenarios mirror examples/scenarios/paper-uncluttered.yaml and paper-cluttered.yaml
 //! (the same start, goal, tolerances, spheres and planner settings), written out here so the
@@ -12,7 +12,7 @@
 //!   (b) the same with the 7 spheres of sc::paper_clutter(seed) (layout 1 is
 //!       paper-cluttered.yaml); minimum time.
 //! Goal tolerances: the CLI's defaults, 1 m, 0.05 m/s, 5 deg, 0.5 deg/s. Planner: the library's
-//! defaults (RendezvousSettings{}), which the CLI uses too. Obstacles: FclEnvironment with the
+//! defaults (RendezvousSettings{}), which the CLI uses too. Obstacles: ObstacleField with the
 //! CLI's 0.5 m clearance margin and eq. (10) on (both the CLI's defaults).
 //!
 //! OMPL gets exactly this model (same RK4 step) and this checker; see compare.cpp.
@@ -25,8 +25,7 @@
 #include <vector>
 
 #include "sbmpo/rng.hpp"
-#include "sbmpo/spacecraft/constraints/fcl_environment.hpp"
-#include "sbmpo/spacecraft/constraints/imminent_collision.hpp"
+#include "sbmpo/spacecraft/constraints/obstacle_field.hpp"
 #include "sbmpo/spacecraft/rendezvous.hpp"
 
 namespace bench {
@@ -38,7 +37,7 @@ struct Sphere {
   double radius_m;
 };
 
-using Env = sc::FclEnvironment;
+using Env = sc::ObstacleField;
 using Model = sc::SpacecraftModel<Env>;
 
 struct Rendezvous {
@@ -127,17 +126,18 @@ inline Rendezvous scenario_b(std::uint64_t layout = 1) {
   return s;
 }
 
-//! The obstacle checker of scenario `s` (a copy: the model holds it by value).
+//! The obstacle checker of scenario `s` (a handle: copies share the obstacles).
 inline Env environment_for(const Rendezvous& s) {
-  Env env;
-  sc::FclEnvironmentOptions o;
-  o.spacecraft_size_m = s.vehicle.size_m;
+  std::vector<sc::Obstacle> obstacles;
+  obstacles.resize(s.spheres.size());
+  for (std::size_t i = 0; i < s.spheres.size(); ++i)
+    obstacles[i].shape.emplace<sc::obstacles::Sphere>(sc::obstacles::Sphere{s.spheres[i].centre_m, s.spheres[i].radius_m});
+  sc::ObstacleFieldOptions o;
+  o.spacecraft = s.vehicle;
   o.clearance_margin_m = s.clearance_m;
-  o.imminent_collision_decel_mps2 =
-      s.imminent_collision ? sc::conservative_decel_mps2(s.vehicle.max_thrust_N, s.vehicle.mass_kg)
-                           : 0.0;
-  (void)env.set_options(o);
-  for (const Sphere& b : s.spheres) (void)env.add_sphere(b.centre_m, b.radius_m);
+  o.imminent_collision = s.imminent_collision;
+  Env env;
+  (void)env.build(obstacles, o);
   return env;
 }
 

@@ -1,6 +1,6 @@
 //! @file run.cpp
 //! run_plan(): a Scenario into the rendezvous facade (include/sbmpo/spacecraft/rendezvous.hpp)
-//! with the FCL obstacle environment (include/sbmpo/spacecraft/constraints/fcl_environment.hpp). This is
+//! with the obstacle field (include/sbmpo/spacecraft/constraints/obstacle_field.hpp). This is
 //! the only place where the CLI touches the planner.
 
 #include "run.hpp"
@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "sbmpo/spacecraft/constraints/fcl_environment.hpp"
-#include "sbmpo/spacecraft/constraints/imminent_collision.hpp"
+#include "sbmpo/io/mesh_io.hpp"
+#include "sbmpo/spacecraft/constraints/obstacle_field.hpp"
 #include "sbmpo/spacecraft/rendezvous.hpp"
 
 namespace sbmpo::cli {
@@ -46,17 +46,48 @@ sc::GoalRegion to_goal(const Scenario& s) {
   return g;
 }
 
-//! Add one obstacle; returns the environment's reason on failure ("" on success).
-std::string add_obstacle(sc::FclEnvironment& env, const Obstacle& o) {
+//! The library's form of one obstacle (a mesh is loaded here); "" on success, else the reason.
+std::string to_obstacle(const Obstacle& o, sc::Obstacle& out) {
+  const sc::Quat q = to_quat(o.attitude);
   switch (o.kind) {
-    case Obstacle::Kind::Sphere: return env.add_sphere(o.center_m, o.radius_m);
-    case Obstacle::Kind::Box: return env.add_box(o.center_m, o.size_m, o.attitude);
+    case Obstacle::Kind::Sphere: out.shape = sc::obstacles::Sphere{o.center_m, o.radius_m}; return {};
+    case Obstacle::Kind::Box: out.shape = sc::obstacles::Box{o.center_m, o.size_m, q}; return {};
     case Obstacle::Kind::Cylinder:
-      return env.add_cylinder(o.center_m, o.radius_m, o.length_m, o.attitude);
-    case Obstacle::Kind::Mesh:
-      return env.add_mesh(o.mesh_path, o.center_m, o.attitude, o.scale);
+      out.shape = sc::obstacles::Cylinder{o.center_m, o.radius_m, o.length_m, q};
+      return {};
+    case Obstacle::Kind::Mesh: {
+      auto triangles = std::make_shared<sc::TriangleMesh>();
+      std::string err = sc::load_mesh(o.mesh_path, *triangles);
+      if (!err.empty()) return err;
+      sc::obstacles::Mesh m;
+      m.file = o.mesh_file;
+      m.triangles = std::move(triangles);
+      m.position_m = o.center_m;
+      m.attitude = q;
+      m.scale = o.scale;
+      out.shape = std::move(m);
+      return {};
+    }
   }
   return "unknown obstacle kind";
+}
+
+//! Build the obstacle field of a scenario's obstacles. False on failure, with the reason in `err`
+//! and the offending key path in `key`.
+bool build_field(const std::vector<Obstacle>& obstacles, const sc::ObstacleFieldOptions& options,
+                 sc::ObstacleField& field, std::string& key, std::string& err) {
+  std::vector<sc::Obstacle> list(obstacles.size());
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    err = to_obstacle(obstacles[i], list[i]);
+    if (!err.empty()) {
+      key = obstacles[i].key_path;
+      return false;
+    }
+  }
+  const sc::ProblemError e = field.build(list, options);
+  key = e.field;
+  err = e.message;
+  return !e;
 }
 
 void progress_trampoline(const sbmpo::Progress& p, void* user) {
@@ -82,35 +113,30 @@ ParseOptions parse_options() {
   // diagonal, so that cube at `position_m` is the worst case.
   opt.mesh_collides = [](const Obstacle& o, const Eigen::Vector3d& position_m,
                          const Eigen::Vector3d& size_m, double clearance_m) {
-    sc::FclEnvironment env;
-    sc::FclEnvironmentOptions eo;
-    eo.spacecraft_size_m = Eigen::Vector3d::Constant(size_m.norm());
-    eo.clearance_margin_m = clearance_m;
-    if (!env.set_options(eo).empty()) return false;
-    if (!add_obstacle(env, o).empty()) return false;  // unreadable meshes are reported elsewhere
+    sc::ObstacleFieldOptions fo;
+    fo.spacecraft.size_m = Eigen::Vector3d::Constant(size_m.norm());
+    fo.clearance_margin_m = clearance_m;
+    sc::ObstacleField field;
+    std::string key, err;
+    if (!build_field({o}, fo, field, key, err)) return false;  // unreadable meshes are reported elsewhere
     sc::State x = sc::State::Zero();
     x.segment<3>(sc::kPos) = position_m;
     x[sc::kQuat] = 1.0;
-    return !env.state_valid(x);
+    return !field.state_valid(x);
   };
   return opt;
 }
 
 PlanOutcome run_plan(const Scenario& s, const ProgressFn& progress) {
   const sc::SpacecraftParams craft = to_params(s.spacecraft);
-  sc::FclEnvironment env;
-  sc::FclEnvironmentOptions eo;
-  eo.spacecraft_size_m = s.spacecraft.size_m;
-  eo.clearance_margin_m = s.planner.clearance_m;
-  eo.imminent_collision_decel_mps2 =
-      s.planner.imminent_collision ? sc::conservative_decel_mps2(craft.max_thrust_N, craft.mass_kg) : 0.0;
-  std::string err = env.set_options(eo);
-  if (!err.empty()) return invalid("planner", err);
-  for (const Obstacle& o : s.obstacles) {
-    err = add_obstacle(env, o);
-    if (!err.empty()) return invalid(o.key_path, err);
-  }
-  auto planner = std::make_unique<sc::RendezvousPlanner<sc::FclEnvironment>>();
+  sc::ObstacleFieldOptions fo;
+  fo.spacecraft = craft;
+  fo.clearance_margin_m = s.planner.clearance_m;
+  fo.imminent_collision = s.planner.imminent_collision;
+  sc::ObstacleField env;
+  std::string key, err;
+  if (!build_field(s.obstacles, fo, env, key, err)) return invalid(key, err);
+  auto planner = std::make_unique<sc::RendezvousPlanner<sc::ObstacleField>>();
   if (planner->configure(craft, to_goal(s), std::move(env), s.planner) !=
       sbmpo::Status::Solved) {
     const char* bad = planner->invalid_parameter();

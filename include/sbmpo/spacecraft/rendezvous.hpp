@@ -130,7 +130,7 @@ TrajectoryMetrics measure(const Result<State_, Control_>& r, const SpacecraftPar
   return m;
 }
 
-//! The facade. `Checker` is the environment (NoObstacles, FclEnvironment, ...).
+//! The facade. `Checker` is the environment (NoObstacles, ObstacleField, sbmpo::AllOf<...>, ...).
 template <class Checker = NoObstacles>
 class RendezvousPlanner {
  public:

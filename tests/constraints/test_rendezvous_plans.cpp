@@ -1,4 +1,4 @@
-// End-to-end rendezvous plans through the facade with FCL obstacles, checked independently:
+// End-to-end rendezvous plans through the facade with the obstacle field, checked independently:
 // the controls are replayed with a 16x finer RK4, every replayed sub-step's box is checked
 // against every sphere with a box-sphere distance written here (not the library's), and the
 // final replayed state must lie inside the goal tolerances.
@@ -7,7 +7,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "sbmpo/spacecraft/constraints/fcl_environment.hpp"
+#include "sbmpo/spacecraft/constraints/obstacle_field.hpp"
 #include "sbmpo/spacecraft/rendezvous.hpp"
 
 namespace sc = sbmpo::spacecraft;
@@ -28,25 +28,30 @@ struct Checked {
   double min_clearance_m = INFINITY;
   bool final_in_goal = false;
   double path_m = 0.0, duration_s = 0.0;
+  double field_min_clearance_m = INFINITY;  // what the field reports along the plan (summaries)
 };
 
 Checked plan_and_check(const std::vector<sc::SphereObstacle>& spheres, const sc::GoalRegion& goal,
                        sc::Objective objective) {
-  sc::FclEnvironment env;
-  sc::FclEnvironmentOptions o;
+  std::vector<sc::Obstacle> obstacles;
+  obstacles.resize(spheres.size());
+  for (std::size_t i = 0; i < spheres.size(); ++i)
+    obstacles[i].shape.emplace<sc::obstacles::Sphere>(sc::obstacles::Sphere{spheres[i].center_m, spheres[i].radius_m});
+  sc::ObstacleFieldOptions o;
   o.clearance_margin_m = 0.5;
-  o.imminent_collision_decel_mps2 = 0.01;
-  EXPECT_TRUE(env.set_options(o).empty());
-  for (const auto& s : spheres) EXPECT_TRUE(env.add_sphere(s.center_m, s.radius_m).empty());
+  o.imminent_collision = true;
+  sc::ObstacleField env;
+  EXPECT_FALSE(env.build(obstacles, o));
   sc::RendezvousSettings st;
   st.objective = objective;
   st.time_budget_s = 20.0;
-  sc::RendezvousPlanner<sc::FclEnvironment> planner;
+  sc::RendezvousPlanner<sc::ObstacleField> planner;
   EXPECT_EQ(planner.configure(sc::SpacecraftParams{}, goal, env, st), sbmpo::Status::Solved);
   const auto& r = planner.plan(sc::paper_start_state());
   Checked out;
   out.solved = r.solved();
   if (!out.solved) return out;
+  out.field_min_clearance_m = env.min_clearance_along(r.states, r.times_s).clearance_m;
   const sc::SpacecraftModel<> model;
   const Eigen::Vector3d half(0.5, 0.5, 0.5);
   sc::State x = r.states.front();
@@ -83,6 +88,9 @@ TEST(RendezvousPlans, ClutteredLayoutsAreCollisionFreeAndArrive) {
     // the spheres sit across the straight line: a path that never came near them would make
     // this check vacuous
     EXPECT_LT(c.min_clearance_m, 10.0) << "layout " << layout;
+    // the field's own summary of the plan agrees with the replay (reference curve vs the finer
+    // integration: within the deviation bound and the sampling)
+    EXPECT_NEAR(c.field_min_clearance_m, c.min_clearance_m, 0.03) << "layout " << layout;
   }
 }
 
