@@ -133,14 +133,15 @@ void BM_EdgeCheckKind(benchmark::State& state) {
 }
 BENCHMARK(BM_EdgeCheckKind)->DenseRange(0, 3);
 
-// Slide along a 1000 m-scale obstacle 2 cm outside the margin: ~10^5 certified poses would be
-// needed, the cap stops the check. The time is the worst case of one edge check.
+// Slide along a large obstacle 2 cm outside the margin (200 m past boxes, cylinders and a mesh
+// plane, 2000 m past a sphere of 10^6 m): 10^4-10^5 certified poses would be needed, the cap
+// stops the check. The time is the worst case of one edge check.
 void BM_WorstCaseEdge(benchmark::State& state) {
   using namespace bench;
   const int kind = static_cast<int>(state.range(0));
   const double R = 1000.0, margin = 0.5, y = 0.5 + margin + 0.02;
   sc::Obstacle o;
-  if (kind == 0) o = {ob::Sphere{Vector3d(0, -R, 0), R}, false};
+  if (kind == 0) o = {ob::Sphere{Vector3d(0, -1000 * R, 0), 1000 * R}, false};  // nearly flat: a long graze
   if (kind == 1) o = {ob::Box{Vector3d(0, -R, 0), Vector3d(4 * R, 2 * R, 4 * R), Vector4d(1, 0, 0, 0)}, false};
   if (kind == 2) o = {ob::Cylinder{Vector3d(0, -R, 0), R, 4 * R, Vector4d(0.7071068, 0, 0.7071068, 0)}, false};
   if (kind == 3) {
@@ -154,9 +155,10 @@ void BM_WorstCaseEdge(benchmark::State& state) {
   const Env env = field_of({o}, margin);
   sc::State a = sc::State::Zero(), b = sc::State::Zero();
   a[sc::kQuat] = b[sc::kQuat] = 1.0;
-  a.segment<3>(sc::kPos) << -100.0, y, 0.0;
-  b.segment<3>(sc::kPos) << 100.0, y, 0.0;
-  a[sc::kVel] = b[sc::kVel] = 40.0;
+  const double half_len = kind == 0 ? 1000.0 : 100.0;
+  a.segment<3>(sc::kPos) << -half_len, y, 0.0;
+  b.segment<3>(sc::kPos) << half_len, y, 0.0;
+  a[sc::kVel] = b[sc::kVel] = 2.0 * half_len / 5.0;
   env.reset_stats();
   std::int64_t valid = 0;
   for (auto _ : state) {

@@ -51,8 +51,9 @@
 //!    certified clearance is below margin + deviation).
 //! Spans are processed depth first from a fixed stack; each certified pose covers at least
 //! tol / D of s, so an edge needs at most about D / tol poses per obstacle. The work meter caps
-//! the total: an edge whose check would exceed it is rejected as WorkLimit (counted by the
-//! field). No obstacle can be skipped, however thin and however fast the box moves.
+//! the total (one unit per pose, plus the obstacle's own): an edge whose check would exceed it is
+//! rejected as WorkLimit (counted by the field). No obstacle can be skipped, however thin and
+//! however fast the box moves.
 
 #include <algorithm>
 #include <cmath>
@@ -266,6 +267,7 @@ SweepResult sweep_edge(const EdgeCurve& curve, double margin_m, double radius_m,
     const double sc = 0.5 * (sp.a + sp.b);
     const double half = 0.5 * (sp.b - sp.a);
     const double cover = m + w + D * half - tol_m;  // certificate that covers the whole span
+    work.spend(1);                                   // the pose itself (Bezier point, slerp)
     const double c = clearance(curve.pose(sc), cover);
     if (work.exhausted()) return SweepResult::WorkLimit;
     if (c >= cover) continue;

@@ -109,11 +109,11 @@ inline bool closest_and_reduce(Eigen::Vector3d* pts, int& n, Eigen::Vector3d& v)
 //! Distance between convex solids A and B (support functions `sa`, `sb`: direction -> the
 //! solid's farthest point, both in one frame). `dir` is a first guess of the direction from B to
 //! A (any non-zero vector). Stops when the lower bound reaches `cap` (the caller needs no more),
-//! when upper - lower <= tol_m, after `max_iterations`, or when `work` runs out (one unit per
-//! iteration). The lower bound is valid in every case.
+//! when upper - lower <= tol_m (+ 1e-6 of the distance), after `max_iterations`, or when `work`
+//! runs out (one unit per iteration). The lower bound is valid in every case.
 template <class SupportA, class SupportB>
 GjkResult gjk_distance(const SupportA& sa, const SupportB& sb, Eigen::Vector3d dir, double cap,
-                       WorkMeter& work, double tol_m = 1e-9, int max_iterations = 64) noexcept {
+                       WorkMeter& work, double tol_m = 1e-7, int max_iterations = 64) noexcept {
   constexpr double kTiny2 = 1e-24;  // (1e-12 m)^2: the origin is on the simplex
   GjkResult res;
   if (!(dir.squaredNorm() > 0.0) || !dir.allFinite()) dir = Eigen::Vector3d::UnitX();
@@ -136,7 +136,7 @@ GjkResult gjk_distance(const SupportA& sa, const SupportB& sb, Eigen::Vector3d d
     res.upper = std::min(res.upper, nv);
     const Eigen::Vector3d w = sa(-v) - sb(v);
     res.lower = std::max(res.lower, v.dot(w) / nv);
-    if (res.lower >= cap || res.upper - res.lower <= tol_m) return res;
+    if (res.lower >= cap || res.upper - res.lower <= tol_m + 1e-6 * res.upper) return res;
     bool repeated = false;
     for (int i = 0; i < n; ++i) repeated = repeated || (pts[i] - w).squaredNorm() <= kTiny2;
     if (repeated) return res;  // no new support point: converged as far as rounding allows
