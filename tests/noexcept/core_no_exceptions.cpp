@@ -1,6 +1,6 @@
-// Built with -fno-exceptions: proves the header-only core (and the spacecraft facade with the
-// obstacle field) compiles and plans without exception
-// support, as flight software builds it. Exit code 0 when both plans succeed.
+// Built with -fno-exceptions: proves the header-only core, and the spacecraft facade with the
+// obstacle field, compile and plan without exception support, as flight software builds them.
+// Exit code 0 when every plan succeeds.
 #include <cstdio>
 
 #include "sbmpo/models/double_integrator.hpp"
