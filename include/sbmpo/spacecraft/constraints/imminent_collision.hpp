@@ -41,7 +41,12 @@
 //! minimised by golden-section search on the only interval where it can be negative, and a state
 //! is rejected only at a time where f < 0 was evaluated, so no rounding or iteration cap can make
 //! the rule prune a savable state. For a mesh (not convex) the search is local: it may miss a
-//! doom, never invent one.
+//! doom, never invent one. A mesh is also a surface (obstacles/mesh.hpp), so "within delta of
+//! it" is a shell 2 delta thick: doom is seen only when contact comes before the reachable ball
+//! outgrows delta (fast approaches); otherwise the state is kept.
+//!
+//! Free space only: the reachable-set radius a t^2 / 2 ignores a rotating frame's natural
+//! acceleration (HCW); under such dynamics `a` must be raised by a bound on it.
 //!
 //! The paper's literal form is kept below (`max_approach_speed_mps`,
 //! `violates_imminent_collision`) for callers that report it, e.g. a start state's approach speed.
@@ -95,9 +100,9 @@ inline double max_acceleration_mps2(const Eigen::Vector3d& max_thrust_body_N,
 
 //! Whether (r0, v) is doomed by one obstacle (file comment). `sd(p)` is the obstacle's signed
 //! distance at a target-frame point (an upper bound of it is also sound), `accel_mps2` = a,
-//! `delta_m` = margin + the box's inscribed radius, `radius_m` a bound on the obstacle's
-//! circumradius about any of its points (its bounding-sphere diameter will do; the bounding
-//! radius for convex solids). At most `iterations` + 3 evaluations of sd.
+//! `delta_m` = margin + the box's inscribed radius, `radius_m` a bound on the radius of the
+//! largest ball inside the obstacle (any bounding-sphere radius will do: a larger value only
+//! widens the search). At most `iterations` + 3 evaluations of sd.
 template <class SignedDistance>
 bool doomed_by_obstacle(SignedDistance&& sd, const Eigen::Vector3d& r0_m,
                         const Eigen::Vector3d& v_mps, double accel_mps2, double delta_m,

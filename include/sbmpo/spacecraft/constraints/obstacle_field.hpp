@@ -21,16 +21,22 @@
 //! primitive test or tree node). A state or an edge whose check would need more is rejected and
 //! counted in stats().work_limit_rejections; an eq. (10) search cut short keeps the state
 //! (stats().imminent_undecided) so that the rule stays complete. The worst case of one check is
-//! therefore the cap times the costliest unit (a GJK iteration on a mesh triangle), measured by
-//! bench/bench_fcl.cpp (BM_WorstCaseEdge*).
+//! therefore the cap times the costliest unit (45-90 ns: a pose, a GJK iteration, a tree node),
+//! measured by bench/bench_fcl.cpp (BM_WorstCaseEdge/k, edges grazing a large obstacle of each
+//! kind that run into the cap): 0.19 ms (spheres, boxes) to 0.37 ms (cylinders) of CPU time at the
+//! default 4096 units on the 2.1 GHz reference machine. The cost scales linearly with the cap. An
+//! edge needs about (its motion) / (its clearance above margin + tol) poses per obstacle it
+//! grazes, so the cap rejects only long edges that slide along an obstacle within centimetres of
+//! the margin (a 200 m edge 3 cm outside the margin of a cylinder: rejected in 0.4 ms).
 //!
 //! ### Broad phase
 //! One static AABB tree per kind over the obstacles' bounds (aabb_tree.hpp), built once. An edge
 //! visits the nodes whose box, grown by the reach (half diagonal + margin + the curve's distance
 //! from its chord + the deviation bound + tol), meets the chord; a leaf is tested against its
 //! bounding sphere before the sweep. The cost of a query is thus proportional to the obstacles
-//! near it, not to their number: 100 000 obstacles cost about 100 bytes each (spheres) and a
-//! query the same as a few.
+//! near it, not to their number: 100 000 spheres and boxes take 18 MB (about 110 bytes a sphere,
+//! 250 a box) and 0.33 s to build, and an edge check among them 4 us
+//! (tests/constraints/test_obstacle_field.cpp, HundredThousandObstacles).
 //!
 //! ### Kinds (a compile-time list, obstacles/kinds.hpp)
 //! The field is generated from `obstacles::Kinds`; it never switches on a kind. A kind is a
