@@ -34,8 +34,8 @@
 //! visits the nodes whose box, grown by the reach (half diagonal + margin + the curve's distance
 //! from its chord + the deviation bound + tol), meets the chord; a leaf is tested against its
 //! bounding sphere before the sweep. The cost of a query is thus proportional to the obstacles
-//! near it, not to their number: 100 000 spheres and boxes take 18 MB (about 110 bytes a sphere,
-//! 250 a box) and 0.33 s to build, and an edge check among them 4 us
+//! near it, not to their number: 100 000 spheres and boxes take 18 MB (137 bytes a sphere, 225 a
+//! box, 217 a cylinder, with the tree) and 0.33 s to build, and an edge check among them 4 us
 //! (tests/constraints/test_obstacle_field.cpp, HundredThousandObstacles).
 //!
 //! ### Kinds (a compile-time list, obstacles/kinds.hpp)
@@ -103,7 +103,9 @@ struct ObstacleFieldOptions {
   SpacecraftParams spacecraft{};
   double clearance_margin_m = 0.0;  //!< kept from every obstacle (m, >= 0)
   double edge_tolerance_m = 0.01;   //!< slack allowed between certified poses of an edge (m, > 0)
-  //! Eq. (10): reject the end state of a sampled edge that is doomed by an obstacle.
+  //! Eq. (10): reject the end state of a sampled edge that is doomed by an obstacle. Applied in
+  //! free space only (frame_rate_radps == 0): its reachable-set bound ignores the natural
+  //! acceleration of a rotating frame, so there it would no longer be complete.
   bool imminent_collision = false;
   //! Work units per query (state_valid, edge_valid, ...): the bound on the time of one check.
   std::int64_t max_work_per_query = 4096;
@@ -316,6 +318,7 @@ class BasicObstacleField<obstacles::KindList<G...>> {
   //! Whether eq. (10) (file comment of imminent_collision.hpp) rejects `x`: doomed by some
   //! obstacle. Bounded by the work cap (a search cut short answers false).
   bool doomed(const State& x) const noexcept {
+    if (options_.frame_rate_radps > 0.0) return false;  // free space only (see the options)
     geometry::WorkMeter work{0, options_.max_work_per_query};
     return doomed_impl(x, work) == Doom::Doomed;
   }
@@ -495,7 +498,7 @@ class BasicObstacleField<obstacles::KindList<G...>> {
     });
     if (work.exhausted() || verdict == SweepResult::WorkLimit) return count_limit();
     if (verdict != SweepResult::Free) return false;
-    if (!pruning || !options_.imminent_collision) return true;
+    if (!pruning || !options_.imminent_collision || options_.frame_rate_radps > 0.0) return true;
     const Doom d = doomed_impl(to, work);
     if (d == Doom::Doomed) {
       data_->imminent.fetch_add(1, std::memory_order_relaxed);
