@@ -10,6 +10,7 @@
 #include "obstacle_fixtures.hpp"
 #include "sbmpo/spacecraft/constraints/edge_sweep.hpp"
 #include "sbmpo/spacecraft/dynamics/model.hpp"
+#include "sbmpo/spacecraft/rendezvous.hpp"
 
 namespace {
 
@@ -250,6 +251,30 @@ TEST(EdgeSweep, HugeEdgesAreBoundedInWork) {
     EXPECT_LT(dt, 0.02);
   }
   EXPECT_GE(cyl.stats().work_limit_rejections, 1u);  // the 2000 m one needs ~10^5 poses
+}
+
+// The plan: step_s 1000 beside boxes never returned. Now every edge check is capped, so
+// the plan returns, and in time bounded by its iteration limit.
+TEST(EdgeSweep, PlanWithThousandSecondStepsBesideBoxesReturns) {
+  sc::Problem p;
+  p.start = sc::paper_start_state();
+  p.goal = sc::paper_goal(sc::standard_tolerance());
+  for (const auto& b : sc::paper_clutter(1))
+    p.obstacles.push_back(box(b.center_m, Vector3d::Constant(1.5 * b.radius_m), about(Vector3d(1, 1, 0), 30)));
+  p.planner.step_s = 1000.0;
+  p.planner.max_iterations = 40;
+  p.planner.time_budget_s = 0.0;  // no wall-clock budget: the work caps alone bound the time
+  p.planner.analytic_connection = false;
+  sc::ObstacleField f;
+  ASSERT_FALSE(sc::make_obstacle_field(p, f));
+  sc::RendezvousPlanner<sc::ObstacleField> planner;
+  ASSERT_FALSE(planner.configure(p, f));
+  const double t0 = thread_cpu_s();
+  const auto& r = planner.plan();
+  const double dt = thread_cpu_s() - t0;
+  std::printf("plan with 1000 s steps beside 7 boxes: %s after %lld iterations, %lld edges rejected, %.2f s CPU\n",
+              sbmpo::to_string(r.status), static_cast<long long>(r.iterations), static_cast<long long>(r.rejected), dt);
+  EXPECT_LT(dt, 10.0);
 }
 
 }  // namespace
