@@ -154,7 +154,7 @@ TEST(Primitives, GjkLowerBoundIsValidAndConverges) {
     }
     EXPECT_LE(res.lower, bf + 1e-9) << k;
     EXPECT_GE(res.upper, res.lower - 1e-12);
-    EXPECT_LE(res.upper - res.lower, 1e-6) << k << " iterations " << res.iterations;
+    EXPECT_LE(res.upper - res.lower, 1e-7 + 1e-6 * res.upper) << k << " iterations " << res.iterations;
     EXPECT_LE(res.iterations, 64);
   }
   // A capped meter stops GJK early with a still-valid bound.

@@ -103,9 +103,12 @@ struct MotionBounds {
 class EdgeCurve {
  public:
   //! False for non-finite input or an unusable quaternion. `torque_Nm` and `accel_mps2` bound
-  //! the edge's own control (the vehicle's limits when the control is unknown).
+  //! the edge's own control (the vehicle's limits when the control is unknown). With
+  //! `attitude` false the attitude part (slerp angle, end rotations) is left for
+  //! prepare_attitude(), which pose() and motion() need: a broad phase that finds nothing near
+  //! never pays for it.
   bool init(const State& from, const State& to, double dt_s, double torque_Nm, double accel_mps2,
-            const MotionBounds& mb) noexcept {
+            const MotionBounds& mb, bool attitude = true) noexcept {
     p_[0] = from.segment<3>(kPos);
     p_[3] = to.segment<3>(kPos);
     ab_ = p_[3] - p_[0];
@@ -124,9 +127,24 @@ class EdgeCurve {
     const double ab2 = ab_.squaredNorm();
     inv_ab2_ = ab2 > 0.0 ? 1.0 / ab2 : 0.0;
     speed_ = 3.0 * std::max({(p_[1] - p_[0]).norm(), (p_[2] - p_[1]).norm(), (p_[3] - p_[2]).norm()});
-    if (!geometry::unit_quaternion(from.segment<4>(kQuat), q0_) ||
-        !geometry::unit_quaternion(to.segment<4>(kQuat), q1_))
-      return false;
+    wxyz0_ = from.segment<4>(kQuat);
+    wxyz1_ = to.segment<4>(kQuat);
+    const double n0 = wxyz0_.squaredNorm(), n1 = wxyz1_.squaredNorm();
+    if (!(n0 > 1e-12) || !(n1 > 1e-12) || !std::isfinite(n0) || !std::isfinite(n1)) return false;
+    attitude_ready_ = false;
+    att_dev_ = 0.0;
+    pos_dev_ = 0.0;
+    if (timed) deviation_bounds(from, to, dt_s, torque_Nm, accel_mps2, mb);
+    if (attitude) prepare_attitude();
+    return std::isfinite(dev_) && std::isfinite(speed_) && std::isfinite(ab2) &&
+           std::isfinite(pos_dev_) && std::isfinite(att_dev_);
+  }
+
+  //! The end attitudes, the slerp angle and the end rotations (idempotent).
+  void prepare_attitude() noexcept {
+    if (attitude_ready_) return;
+    geometry::unit_quaternion(wxyz0_, q0_);  // init() checked both are usable
+    geometry::unit_quaternion(wxyz1_, q1_);
     double d = q0_.dot(q1_);
     if (d < 0.0) {
       q1_.coeffs() = -q1_.coeffs();
@@ -135,14 +153,10 @@ class EdgeCurve {
     theta_ = 2.0 * std::acos(std::min(d, 1.0));
     R0_ = q0_.toRotationMatrix();
     R1_ = q1_.toRotationMatrix();
-    att_dev_ = 0.0;
-    pos_dev_ = 0.0;
-    if (timed) deviation_bounds(from, to, dt_s, torque_Nm, accel_mps2, mb);
-    return std::isfinite(dev_) && std::isfinite(speed_) && std::isfinite(ab2) &&
-           std::isfinite(pos_dev_) && std::isfinite(att_dev_);
+    attitude_ready_ = true;
   }
 
-  //! The curve's pose at s in [0, 1].
+  //! The curve's pose at s in [0, 1] (after prepare_attitude()).
   geometry::Pose pose(double s) const noexcept {
     geometry::Pose out;
     if (s <= 0.0) {
@@ -160,7 +174,8 @@ class EdgeCurve {
     return out;
   }
 
-  //! Bound on how far a point within `radius_m` of the centre moves per unit s (m).
+  //! Bound on how far a point within `radius_m` of the centre moves per unit s (m; after
+  //! prepare_attitude()).
   double motion(double radius_m) const noexcept { return speed_ + theta_ * radius_m; }
   //! Bound on the distance between the real and the reference position of such a point (m).
   double deviation(double radius_m) const noexcept {
@@ -214,6 +229,8 @@ class EdgeCurve {
   }
 
   Eigen::Vector3d p_[4];
+  Eigen::Vector4d wxyz0_ = Eigen::Vector4d(1, 0, 0, 0), wxyz1_ = Eigen::Vector4d(1, 0, 0, 0);
+  bool attitude_ready_ = false;
   Eigen::Vector3d ab_ = Eigen::Vector3d::Zero();
   double inv_ab2_ = 0.0;
   double dev_ = 0.0;

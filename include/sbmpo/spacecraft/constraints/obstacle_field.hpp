@@ -470,7 +470,7 @@ class BasicObstacleField<obstacles::KindList<G...>> {
   bool edge_check(const State& from, const State& to, double dt_s, double torque_Nm,
                   double accel_mps2, bool pruning) const noexcept {
     EdgeCurve curve;
-    if (!curve.init(from, to, dt_s, torque_Nm, accel_mps2, motion_)) return false;
+    if (!curve.init(from, to, dt_s, torque_Nm, accel_mps2, motion_, false)) return false;
     if (!data_) return true;
     geometry::WorkMeter work{0, options_.max_work_per_query};
     const double m = options_.clearance_margin_m, tol = options_.edge_tolerance_m;
@@ -488,6 +488,7 @@ class BasicObstacleField<obstacles::KindList<G...>> {
             if (geometry::point_segment_distance2(ball.c, a, curve.chord(), curve.inv_chord2()) > lim * lim)
               return !work.exhausted();
             const auto& g = set.items[k];
+            curve.prepare_attitude();
             verdict = sweep_edge(
                 curve, m, rho_, tol,
                 [&](const geometry::Pose& p, double cap) noexcept { return g.clearance(half_, p, cap, work); },
