@@ -126,7 +126,8 @@ class EdgeCurve {
     }
     const double ab2 = ab_.squaredNorm();
     inv_ab2_ = ab2 > 0.0 ? 1.0 / ab2 : 0.0;
-    speed_ = 3.0 * std::max({(p_[1] - p_[0]).norm(), (p_[2] - p_[1]).norm(), (p_[3] - p_[2]).norm()});
+    speed_ = 3.0 * std::sqrt(std::max({(p_[1] - p_[0]).squaredNorm(), (p_[2] - p_[1]).squaredNorm(),
+                                       (p_[3] - p_[2]).squaredNorm()}));
     wxyz0_ = from.segment<4>(kQuat);
     wxyz1_ = to.segment<4>(kQuat);
     const double n0 = wxyz0_.squaredNorm(), n1 = wxyz1_.squaredNorm();

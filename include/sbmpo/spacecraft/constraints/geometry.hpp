@@ -95,6 +95,35 @@ inline bool segment_hits_grown_aabb(const Eigen::Vector3d& a, const Eigen::Vecto
   return true;
 }
 
+//! segment_hits_grown_aabb() for one segment against many boxes: the slab divisions done once.
+struct SegmentSlabs {
+  Eigen::Vector3d a, inv_d;
+  bool flat[3];
+  SegmentSlabs(const Eigen::Vector3d& from, const Eigen::Vector3d& to) noexcept : a(from) {
+    for (int i = 0; i < 3; ++i) {
+      const double d = to[i] - from[i];
+      flat[i] = !(std::fabs(d) >= 1e-300);
+      inv_d[i] = flat[i] ? 0.0 : 1.0 / d;
+    }
+  }
+  bool hits(const Aabb& box, double reach) const noexcept {
+    double t0 = 0.0, t1 = 1.0;
+    for (int i = 0; i < 3; ++i) {
+      const double lo = box.lo[i] - reach, hi = box.hi[i] + reach;
+      if (flat[i]) {
+        if (a[i] < lo || a[i] > hi) return false;
+        continue;
+      }
+      double u0 = (lo - a[i]) * inv_d[i], u1 = (hi - a[i]) * inv_d[i];
+      if (u0 > u1) std::swap(u0, u1);
+      t0 = std::max(t0, u0);
+      t1 = std::min(t1, u1);
+      if (t0 > t1) return false;
+    }
+    return true;
+  }
+};
+
 //! Squared distance from point c to the segment a + s ab, s in [0, 1] (inv_ab2 = 1/|ab|^2 or 0).
 inline double point_segment_distance2(const Eigen::Vector3d& c, const Eigen::Vector3d& a,
                                       const Eigen::Vector3d& ab, double inv_ab2) noexcept {

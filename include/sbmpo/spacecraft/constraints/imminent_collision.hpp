@@ -38,9 +38,10 @@
 //!  - eq. (10) is its necessary condition: f can be negative only if |v| > sqrt(2 a (sd0 - delta)),
 //!    and for a wide obstacle straight ahead (a wall) the two coincide, with a = a_max.
 //! f is convex for a convex obstacle (sd is convex, the rest is a convex quadratic); it is
-//! minimised by golden-section search on the only interval where it can be negative, and a state
-//! is rejected only at a time where f < 0 was evaluated, so no rounding or iteration cap can make
-//! the rule prune a savable state. For a mesh (not convex) the search is local: it may miss a
+//! minimised by golden-section search on the only interval where it can be negative (stopped as
+//! soon as f's Lipschitz bound leaves no room for a negative value), and a state is rejected only
+//! at a time where f < 0 was evaluated, so no rounding or iteration cap can make the rule prune a
+//! savable state. For a mesh (not convex) the search is local: it may miss a
 //! doom, never invent one. A mesh is also a surface (obstacles/mesh.hpp), so "within delta of
 //! it" is a shell 2 delta thick: doom is seen only when contact comes before the reachable ball
 //! outgrows delta (fast approaches); otherwise the state is kept.
@@ -121,12 +122,21 @@ bool doomed_by_obstacle(SignedDistance&& sd, const Eigen::Vector3d& r0_m,
   // ... and only while the reachable ball fits inside the grown obstacle.
   double hi = std::min((v + root) / a, std::sqrt(2.0 * (delta_m + std::max(radius_m, 0.0)) / a));
   if (!(lo < hi)) return false;
-  if (f(lo) < 0.0 || f(hi) < 0.0) return true;
+  const double flo = f(lo), fhi = f(hi);
+  if (flo < 0.0 || fhi < 0.0) return true;
+  // f is L-Lipschitz on [lo, hi] (sd is 1-Lipschitz in position, which moves at |v|; the
+  // quadratic's slope is at most a hi): once f's samples leave no room for a negative value
+  // within L times the distance to them, the search can stop (keeping the state is always sound).
+  const double L = v + a * hi;
+  if (std::min(flo, fhi) - 0.5 * L * (hi - lo) > 0.0) return false;
   constexpr double kInvPhi = 0.6180339887498949;
   double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
   double f1 = f(x1), f2 = f(x2);
   for (int i = 0; i < iterations; ++i) {
     if (f1 < 0.0 || f2 < 0.0) return true;
+    // For a convex f the minimiser stays in [lo, hi]; every point there is within (hi - lo) of
+    // x1 or x2.
+    if (std::min(f1, f2) - L * (hi - lo) > 0.0) return false;
     if (f1 <= f2) {
       hi = x2;
       x2 = x1;

@@ -477,10 +477,11 @@ class BasicObstacleField<obstacles::KindList<G...>> {
     const double reach = rho_ + m + curve.chord_deviation() + curve.deviation(rho_) + tol;
     const Eigen::Vector3d& a = curve.start();
     const Eigen::Vector3d& b = curve.end();
+    const geometry::SegmentSlabs chord(a, b);
     SweepResult verdict = SweepResult::Free;
     for_each_set([&](const auto& set, std::size_t) {
       return set.tree.visit(
-          [&](const geometry::Aabb& box) noexcept { return geometry::segment_hits_grown_aabb(a, b, box, reach); },
+          [&](const geometry::Aabb& box) noexcept { return chord.hits(box, reach); },
           [&](std::uint32_t k) noexcept {
             work.spend(1);
             const geometry::Ball& ball = set.balls[k];
