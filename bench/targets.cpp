@@ -219,7 +219,7 @@ int main(int argc, char** argv) {
 
   md += "Imminent collision detection (eq. 10) on scenario (b), same layouts:\n\n";
   md += "| eq. (10) | solved | median plan (ms) | median nodes | median path (m) | median duration (s) |\n|---|---|---|---|---|---|\n";
-  md += format("| on: doomed vertices pruned, a = |max thrust| / mass (default) | %d/%d | %.2f | %.0f | %.2f | %.1f |\n", lb.solved, lb.total,
+  md += format("| on: doomed vertices pruned, a = norm(max thrust) / mass (default) | %d/%d | %.2f | %.0f | %.2f | %.1f |\n", lb.solved, lb.total,
                lb.median_time_ms, lb.median_nodes, lb.median_path_m, lb.median_duration_s);
   md += format("| off | %d/%d | %.2f | %.0f | %.2f | %.1f |\n\n", lo.solved, lo.total,
                lo.median_time_ms, lo.median_nodes, lo.median_path_m, lo.median_duration_s);
