@@ -12,7 +12,7 @@
 //!    is at least need;
 //!  - c < 0 means contact (overlap or touching) was found or could not be excluded.
 //! Spheres give the exact distance (negative: minus the penetration of the centre); boxes the
-//! separating-axis bound refined by GJK (exact to ~1e-9 m when separated); cylinders and
+//! separating-axis bound refined by GJK (to 1e-7 m + 1e-6 of the distance); cylinders and
 //! triangles GJK. A routine may stop refining once it has proven c >= cap, its `cap` argument.
 
 #include <algorithm>

@@ -256,7 +256,7 @@ class BasicObstacleField<obstacles::KindList<G...>> {
   }
 
   //! Clearance certificate (m) of the box at `x` against obstacle `i` (Problem order): the
-  //! Euclidean distance for spheres, boxes and cylinders (to 1e-9 m), and for meshes; < 0 on
+  //! Euclidean distance (exact for spheres, else to 1e-7 m + 1e-6 of it, from below); < 0 on
   //! contact. +infinity for an index out of range or a state with no usable pose.
   double clearance(const State& x, std::size_t i) const noexcept {
     geometry::Pose pose;

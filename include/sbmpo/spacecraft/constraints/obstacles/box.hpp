@@ -7,7 +7,7 @@
 //! Clearance to the chaser's box: the separating-axis test over the 15 candidate axes decides
 //! overlap exactly and its largest gap bounds the distance from below; when that bound is
 //! positive but below what the caller needs, GJK (gjk.hpp) refines it to the Euclidean
-//! distance (to 1e-9 m). No FCL, no allocation.
+//! distance (to 1e-7 m + 1e-6 of it, from below). No FCL, no allocation.
 
 #include <algorithm>
 #include <cmath>
