@@ -243,6 +243,42 @@ TEST(ObstacleField, HundredThousandObstacles) {
   EXPECT_LT(per_edge_us, 50.0);
 }
 
+// A kind with exactly the documented interface and nothing more satisfies the field (the
+// static_asserts of check_obstacle_kind), and a field can be built for fewer kinds.
+struct MinimalKind {
+  struct Spec {
+    static constexpr const char* kName = "minimal";
+    const char* validate() const noexcept { return nullptr; }
+  };
+  static const char* build(const Spec&, MinimalKind&) { return nullptr; }
+  sc::geometry::Ball bounding_sphere() const noexcept { return {}; }
+  sc::geometry::Aabb bounds() const noexcept { return {}; }
+  double clearance(const Vector3d&, const sc::geometry::Pose&, double, sc::geometry::WorkMeter&) const noexcept {
+    return 1.0;
+  }
+  double signed_distance(const Vector3d&, double, sc::geometry::WorkMeter&) const noexcept { return 1.0; }
+  std::size_t memory_bytes() const noexcept { return 0; }
+};
+static_assert(sc::check_obstacle_kind<MinimalKind>::value);
+
+TEST(ObstacleField, FewerKindsAndAMinimalKind) {
+  using SpheresOnly = sc::BasicObstacleField<ob::KindList<ob::SphereGeometry>>;
+  SpheresOnly f;
+  EXPECT_FALSE(f.build({sphere(Vector3d(3, 0, 0), 1.0)}, sc::ObstacleFieldOptions{}));
+  EXPECT_FALSE(f.state_valid(make_state(Vector3d(2, 0, 0))));
+  EXPECT_TRUE(f.edge_valid(make_state(Vector3d(-3, 0, 0)), make_state(Vector3d(-3, 2, 0)), 1.0));
+  const sc::ProblemError e = f.build({sphere(Vector3d(3, 0, 0), 1.0), box(Vector3d::Zero(), Vector3d::Ones())},
+                                     sc::ObstacleFieldOptions{});
+  EXPECT_EQ(e.field, "obstacles[1].box");
+  EXPECT_EQ(f.num_obstacles(), 0u);
+  const sc::SpacecraftModel<SpheresOnly> model(sc::SpacecraftParams{}, f);
+  EXPECT_TRUE(model.is_valid(make_state(Vector3d::Zero())));
+  using WithMinimal = sc::BasicObstacleField<ob::KindList<ob::SphereGeometry, MinimalKind>>;
+  WithMinimal g;
+  EXPECT_FALSE(g.build({sphere(Vector3d(3, 0, 0), 1.0)}, sc::ObstacleFieldOptions{}));
+  EXPECT_TRUE(g.state_valid(make_state(Vector3d::Zero())));
+}
+
 // Const calls from several threads give the same answers as one thread.
 TEST(ObstacleField, ConcurrentConstCallsAgree) {
   const ObstacleField f = make_field({sphere(Vector3d(3, 0, 0), 1.0), box(Vector3d(0, 3, 0), Vector3d(1, 2, 1), about(Vector3d::UnitZ(), 30)),

@@ -21,10 +21,10 @@
 //! primitive test or tree node). A state or an edge whose check would need more is rejected and
 //! counted in stats().work_limit_rejections; an eq. (10) search cut short keeps the state
 //! (stats().imminent_undecided) so that the rule stays complete. The worst case of one check is
-//! therefore the cap times the costliest unit (45-90 ns: a pose, a GJK iteration, a tree node),
+//! therefore the cap times the costliest unit (20-100 ns: a pose, a GJK iteration, a tree node),
 //! measured by bench/bench_fcl.cpp (BM_WorstCaseEdge/k, edges grazing a large obstacle of each
-//! kind that run into the cap): 0.19 ms (spheres, boxes) to 0.37 ms (cylinders) of CPU time at the
-//! default 4096 units on the 2.1 GHz reference machine. The cost scales linearly with the cap. An
+//! kind that run into the cap): 0.09 ms (spheres), 0.18 ms (boxes), 0.27 ms (meshes) and 0.42 ms
+//! (cylinders) of CPU time at the default 4096 units on the 2.1 GHz reference machine. The cost scales linearly with the cap. An
 //! edge needs about (its motion) / (its clearance above margin + tol) poses per obstacle it
 //! grazes, so the cap rejects only long edges that slide along an obstacle within centimetres of
 //! the margin (a 200 m edge 3 cm outside the margin of a cylinder: rejected in 0.4 ms).
@@ -40,7 +40,8 @@
 //!
 //! ### Kinds (a compile-time list, obstacles/kinds.hpp)
 //! The field is generated from `obstacles::Kinds`; it never switches on a kind. A kind is a
-//! geometry type with exactly this interface (see obstacles/sphere.hpp for the smallest):
+//! geometry type with exactly this interface (see obstacles/sphere.hpp for the smallest), checked
+//! by static_assert (check_obstacle_kind below):
 //! @code
 //! class MyGeometry {
 //!  public:
@@ -58,7 +59,6 @@
 //!   // bound of it (eq. 10).
 //!   double signed_distance(const Eigen::Vector3d& p_T, double cap,
 //!                          geometry::WorkMeter& work) const noexcept;
-//!   static constexpr bool kConvex = true;  // whether signed_distance is convex
 //!   std::size_t memory_bytes() const noexcept;
 //! };
 //! @endcode
@@ -128,12 +128,72 @@ struct ClearanceAlong {
   double time_s = 0.0;                  //!< where along the trajectory
 };
 
+namespace detail::obstacle_field {
+template <class G, class = void>
+struct has_spec : std::false_type {};
+template <class G>
+struct has_spec<G, std::void_t<typename G::Spec, decltype(G::Spec::kName),
+                               decltype(std::declval<const typename G::Spec&>().validate())>>
+    : std::true_type {};
+template <class G, class = void>
+struct has_build : std::false_type {};
+template <class G>
+struct has_build<G, std::void_t<decltype(static_cast<const char*>(
+                        G::build(std::declval<const typename G::Spec&>(), std::declval<G&>())))>>
+    : std::true_type {};
+template <class G, class = void>
+struct has_bounds : std::false_type {};
+template <class G>
+struct has_bounds<G, std::void_t<decltype(geometry::Ball(std::declval<const G&>().bounding_sphere())),
+                                 decltype(geometry::Aabb(std::declval<const G&>().bounds()))>>
+    : std::true_type {};
+template <class G, class = void>
+struct has_clearance : std::false_type {};
+template <class G>
+struct has_clearance<G, std::void_t<decltype(static_cast<double>(std::declval<const G&>().clearance(
+                            std::declval<const Eigen::Vector3d&>(), std::declval<const geometry::Pose&>(),
+                            0.0, std::declval<geometry::WorkMeter&>())))>> : std::true_type {};
+template <class G, class = void>
+struct has_signed_distance : std::false_type {};
+template <class G>
+struct has_signed_distance<G, std::void_t<decltype(static_cast<double>(std::declval<const G&>().signed_distance(
+                                  std::declval<const Eigen::Vector3d&>(), 0.0,
+                                  std::declval<geometry::WorkMeter&>())))>> : std::true_type {};
+template <class G, class = void>
+struct has_memory_bytes : std::false_type {};
+template <class G>
+struct has_memory_bytes<G, std::void_t<decltype(static_cast<std::size_t>(std::declval<const G&>().memory_bytes()))>>
+    : std::true_type {};
+}  // namespace detail::obstacle_field
+
+//! Compile-time check of the obstacle-kind interface documented above.
+template <class G>
+struct check_obstacle_kind {
+  static_assert(detail::obstacle_field::has_spec<G>::value,
+                "obstacle kind must provide: using Spec = ... (with kName and validate())");
+  static_assert(detail::obstacle_field::has_build<G>::value,
+                "obstacle kind must provide: static const char* build(const Spec&, Kind& out)");
+  static_assert(detail::obstacle_field::has_bounds<G>::value,
+                "obstacle kind must provide: geometry::Ball bounding_sphere() const and "
+                "geometry::Aabb bounds() const");
+  static_assert(detail::obstacle_field::has_clearance<G>::value,
+                "obstacle kind must provide: double clearance(const Eigen::Vector3d& half, const "
+                "geometry::Pose&, double cap, geometry::WorkMeter&) const noexcept");
+  static_assert(detail::obstacle_field::has_signed_distance<G>::value,
+                "obstacle kind must provide: double signed_distance(const Eigen::Vector3d& p_T, "
+                "double cap, geometry::WorkMeter&) const noexcept");
+  static_assert(detail::obstacle_field::has_memory_bytes<G>::value,
+                "obstacle kind must provide: std::size_t memory_bytes() const");
+  static constexpr bool value = true;
+};
+
 template <class Kinds>
 class BasicObstacleField;
 
 template <class... G>
 class BasicObstacleField<obstacles::KindList<G...>> {
   static_assert(sizeof...(G) > 0, "ObstacleField: the kind list is empty");
+  static_assert((check_obstacle_kind<G>::value && ...), "obstacle kind interface check");
 
  public:
   using Kinds = obstacles::KindList<G...>;
@@ -153,26 +213,31 @@ class BasicObstacleField<obstacles::KindList<G...>> {
     auto d = std::make_shared<Data>();
     d->where.reserve(obstacles.size());
     d->target_body.reserve(obstacles.size());
+    static const char* const kUnsupported = "";
     for (std::size_t i = 0; i < obstacles.size(); ++i) {
       const Obstacle& o = obstacles[i];
       const char* bad = std::visit(
           [&](const auto& spec) -> const char* {
             using Spec = std::decay_t<decltype(spec)>;
             constexpr std::size_t k = kind_of<Spec>();
-            static_assert(k < sizeof...(G), "ObstacleField: an obstacle Spec is not in the kind list");
-            auto& set = std::get<k>(d->sets);
-            typename std::tuple_element_t<k, std::tuple<G...>> geo;
-            if (const char* f = decltype(geo)::build(spec, geo)) return f;
-            set.items.push_back(std::move(geo));
-            set.source.push_back(static_cast<std::uint32_t>(i));
-            d->where.push_back({static_cast<std::uint8_t>(k), static_cast<std::uint32_t>(set.items.size() - 1)});
-            return nullptr;
+            if constexpr (k == sizeof...(G)) {
+              return kUnsupported;  // a field built for fewer kinds (e.g. spheres only)
+            } else {
+              auto& set = std::get<k>(d->sets);
+              std::tuple_element_t<k, std::tuple<G...>> geo;
+              if (const char* f = decltype(geo)::build(spec, geo)) return f;
+              set.items.push_back(std::move(geo));
+              set.source.push_back(static_cast<std::uint32_t>(i));
+              d->where.push_back({static_cast<std::uint8_t>(k), static_cast<std::uint32_t>(set.items.size() - 1)});
+              return nullptr;
+            }
           },
           o.shape);
       if (bad != nullptr) {
         (void)apply(ObstacleFieldOptions{});
-        return ProblemError{"obstacles[" + std::to_string(i) + "]." + o.kind_name() + "." + bad,
-                            "is not usable"};
+        const std::string where = "obstacles[" + std::to_string(i) + "]." + o.kind_name();
+        if (bad == kUnsupported) return ProblemError{where, "is a kind this obstacle field does not hold"};
+        return ProblemError{where + "." + bad, "is not usable"};
       }
       d->target_body.push_back(o.target_body ? 1 : 0);
     }
@@ -548,7 +613,9 @@ class BasicObstacleField<obstacles::KindList<G...>> {
   MotionBounds motion_;
 };
 
-//! The obstacle field over every kind of obstacles/kinds.hpp.
+//! The obstacle field over every kind of obstacles/kinds.hpp. Flight code that needs fewer kinds
+//! can instantiate BasicObstacleField<obstacles::KindList<obstacles::SphereGeometry>> and the like:
+//! build() then refuses the other kinds with an error naming the obstacle.
 using ObstacleField = BasicObstacleField<obstacles::Kinds>;
 
 //! The options a Problem implies: its chaser, planner.clearance_m, planner.imminent_collision

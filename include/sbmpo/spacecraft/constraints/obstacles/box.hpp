@@ -82,7 +82,6 @@ class BoxGeometry {
     return geometry::point_box_signed_distance(pose_.to_local(p_T), h_);
   }
 
-  static constexpr bool kConvex = true;
   std::size_t memory_bytes() const noexcept { return sizeof(*this); }
 
   const geometry::Pose& pose() const noexcept { return pose_; }

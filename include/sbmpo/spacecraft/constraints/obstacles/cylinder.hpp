@@ -90,7 +90,6 @@ class CylinderGeometry {
     return geometry::point_cylinder_signed_distance(pose_.to_local(p_T), r_, hl_);
   }
 
-  static constexpr bool kConvex = true;
   std::size_t memory_bytes() const noexcept { return sizeof(*this); }
 
   const geometry::Pose& pose() const noexcept { return pose_; }

@@ -157,8 +157,6 @@ class MeshGeometry {
     return best;
   }
 
-  //! A surface is not convex: eq. (10)'s search is then a local one (see imminent_collision.hpp).
-  static constexpr bool kConvex = false;
   std::size_t memory_bytes() const noexcept {
     return sizeof(*this) + tris_.capacity() * sizeof(Triangle) + tree_.memory_bytes();
   }

@@ -57,8 +57,6 @@ class SphereGeometry {
     return (p_T - c_).norm() - r_;
   }
 
-  //! The sphere is convex: eq. (10)'s minimisation may assume a convex signed distance.
-  static constexpr bool kConvex = true;
   std::size_t memory_bytes() const noexcept { return sizeof(*this); }
 
  private:
