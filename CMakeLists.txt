@@ -25,7 +25,7 @@ option(SBMPO_BUILD_BENCHMARKS "Build the sbmpo benchmarks" ${PROJECT_IS_TOP_LEVE
 option(SBMPO_BUILD_EXAMPLES "Build the sbmpo examples" ${PROJECT_IS_TOP_LEVEL})
 option(SBMPO_BUILD_FCL "Build the sbmpo::fcl obstacle target (needs fcl and ccd)" ON)
 option(SBMPO_BUILD_IO "Build the sbmpo::io target: YAML scenarios, CSV/JSON outputs (needs yaml-cpp, nlohmann-json)" ON)
-option(SBMPO_BUILD_CLI "Build the sbmpo-plan command-line tool (needs sbmpo::io, fcl and CLI11)" ${PROJECT_IS_TOP_LEVEL})
+option(SBMPO_BUILD_CLI "Build the sbmpo-plan command-line tool (needs sbmpo::io and CLI11)" ${PROJECT_IS_TOP_LEVEL})
 option(SBMPO_SANITIZE "Build tests with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")

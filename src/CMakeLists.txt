@@ -6,7 +6,7 @@ include(SbmpoWarnings)
 
 add_executable(sbmpo-plan main.cpp plot.cpp)
 target_include_directories(sbmpo-plan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sbmpo-plan PRIVATE sbmpo::io sbmpo::fcl CLI11::CLI11 Threads::Threads)
+target_link_libraries(sbmpo-plan PRIVATE sbmpo::io CLI11::CLI11 Threads::Threads)
 # Where --plot looks for scripts/plot_trajectory.py: the source tree, then the install prefix.
 target_compile_definitions(sbmpo-plan PRIVATE
   SBMPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

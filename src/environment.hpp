@@ -2,22 +2,22 @@
 //! @file environment.hpp
 //! The obstacle environment sbmpo-plan plans in, built in ONE place (`build_environment`), and
 //! the load-time checks that need it: a start or goal inside obstacle i, and a start that eq. (10)
-//! already condemns. When the FCL-free ObstacleField replaces FclEnvironment, the two marked
-//! lines change (the alias and the make_* call); nothing else in src/ names the environment.
+//! already condemns. The environment is the FCL-free ObstacleField; only the two marked lines
+//! name it (the alias and the make_* call), nothing else in src/ does.
 
 #include <string>
 
 #include "sbmpo/io/scenario_yaml.hpp"
-#include "sbmpo/spacecraft/constraints/fcl_environment.hpp"  // (1) the environment's header
+#include "sbmpo/spacecraft/constraints/obstacle_field.hpp"  // (1) the environment's header
 #include "sbmpo/spacecraft/problem.hpp"
 
 namespace sbmpo::app {
 
-using Environment = spacecraft::FclEnvironment;  // (1) the environment type
+using Environment = spacecraft::ObstacleField;  // (1) the environment type
 
 //! Fill `env` with the obstacles, chaser box, clearance and eq. (10) switch of `problem`.
 inline spacecraft::ProblemError build_environment(const spacecraft::Problem& problem, Environment& env) {
-  return spacecraft::make_fcl_environment(problem, env);  // (2) the environment's builder
+  return spacecraft::make_obstacle_field(problem, env);  // (2) the environment's builder
 }
 
 //! The start and goal against each obstacle in turn, through the environment's own state check
@@ -47,7 +47,7 @@ inline void check_endpoints(const io::LoadedScenario& s) {
                               "the goal is inside obstacle " + name +
                                   ": the chaser's box at the goal attitude is within clearance_m (" +
                                   clearance + " m) of it");
-    if (p.planner.imminent_collision && !env.imminent_ok(p.start))
+    if (p.planner.imminent_collision && env.doomed(p.start))
       throw io::ScenarioError(s.file, "start.velocity",
                               "the start moves toward obstacle " + name +
                                   " faster than the eq. (10) stopping speed sqrt(2 a d): an imminent collision");

@@ -4,8 +4,8 @@ include(SbmpoWarnings)
 
 # One executable per test source. Folders map to the targets the tests need:
 #   core/       sbmpo::sbmpo only (Eigen)        spacecraft/  sbmpo::sbmpo only
-#   fcl/        sbmpo::fcl                       cli/         the sbmpo-plan binary
-#   slow/       sbmpo::sbmpo only, label `slow` instead of `unit`
+#   constraints/ sbmpo::sbmpo only (obstacles)   fcl/         sbmpo::fcl (FCL as the reference)
+#   cli/        the sbmpo-plan binary            slow/        label `slow` instead of `unit`
 function(sbmpo_add_gtest src)
   cmake_parse_arguments(A "" "LABEL" "LIBS" ${ARGN})
   if(NOT A_LABEL)
@@ -25,7 +25,8 @@ endfunction()
 
 file(GLOB SBMPO_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 file(GLOB SBMPO_SC_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/spacecraft/*.cpp)
-foreach(t ${SBMPO_CORE_TESTS} ${SBMPO_SC_TESTS})
+file(GLOB SBMPO_CONSTRAINT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/constraints/*.cpp)
+foreach(t ${SBMPO_CORE_TESTS} ${SBMPO_SC_TESTS} ${SBMPO_CONSTRAINT_TESTS})
   sbmpo_add_gtest(${t})
 endforeach()
 

@@ -49,8 +49,8 @@ struct GoalDistanceLevels {
   }
 };
 
-//! The facade. `Checker` is the environment (NoObstacles, FclEnvironment, ...); `Dynamics` the
-//! relative-motion policy (dynamics/).
+//! The facade. `Checker` is the environment (NoObstacles, ObstacleField, sbmpo::AllOf<...>, ...);
+//! `Dynamics` the relative-motion policy (dynamics/).
 template <class Checker = NoObstacles, class Dynamics = FreeSpace>
 class RendezvousPlanner {
  public:
