@@ -100,7 +100,7 @@ void BM_NodeGeneration(benchmark::State& state) {
   const std::size_t kCap = static_cast<std::size_t>(state.range(0));
   const sc::SpacecraftParams craft;
   const sc::SpacecraftModel<> model(craft);
-  sc::RendezvousSampler sampler(craft, sc::SamplerKind::CornersUniform, 8);
+  sc::RendezvousSampler sampler(craft, sc::SamplerOptions{});
   sampler.reset(1);
   const sc::MinTimeHeuristic h(craft, sc::GoalRegion{});
   const sbmpo::ElapsedTimeCost cost;
@@ -110,7 +110,8 @@ void BM_NodeGeneration(benchmark::State& state) {
   for (int j = 0; j < 3; ++j) res[j] = 2.0, res[3 + j] = 0.1, res[10 + j] = 0.035;
   for (int j = 6; j < 10; ++j) res[j] = 0.17;
   sbmpo::ImplicitGrid grid;
-  grid.reserve(13, index, res, kCap);
+  grid.configure(13, index, res);
+  grid.reserve(kCap);
   sbmpo::OpenList open;
   open.reserve(kCap);
   const auto parents = sample_states(4096, 3);
@@ -127,14 +128,15 @@ void BM_NodeGeneration(benchmark::State& state) {
       count = 0;
     }
     const sc::State& x = parents[count & 4095u];
-    sampler(x, count, static_cast<int>(count % 24), 24, u);
+    double dt = 4.0;
+    sampler(x, count, static_cast<int>(count % 24), 24, u, dt);
     if (!model.propagate(x, u, 4.0, next)) continue;
     const double g = cost(x, u, next, 4.0);
     const sbmpo::CellKey key = grid.key(next);
     const std::size_t slot = grid.probe(key, key_of);
     if (grid.occupant(slot) != sbmpo::ImplicitGrid::kNone) ++dropped;
     pool[count] = next;
-    grid.set(slot, key, count);
+    grid.set(slot, key, count, key_of);
     const double hv = h(next);
     open.push({g + hv, hv, count});
     ++count;

@@ -172,18 +172,28 @@ class SbmpoRendezvous {
   explicit SbmpoRendezvous(const Rendezvous& s) : s_(s) {
     planner_ = std::make_unique<sc::RendezvousPlanner<Env>>();
     ok_ = planner_->configure(s.vehicle, s.goal, environment_for(s), s.settings) ==
-          sbmpo::Status::Solved;
+          sbmpo::Status::Ok;
+    set_hints();
+  }
+  //! The spheres as the sampler's detour hints, inflated for the chaser and the margin.
+  void set_hints() {
+    std::vector<sc::GuidanceLaws::Hint> hints;
+    const double inflate = 0.5 * s_.vehicle.size_m.norm() + s_.clearance_m;
+    for (const Sphere& b : s_.spheres) hints.push_back({b.centre_m, b.radius_m + inflate});
+    planner_->set_obstacle_hints(hints);
   }
   bool ok() const noexcept { return ok_; }
   const char* invalid_parameter() const noexcept { return planner_->invalid_parameter(); }
   //! Re-configure with another seed / sample count / budget (allocates).
   bool reconfigure(const sc::RendezvousSettings& st) {
     s_.settings = st;
-    ok_ = planner_->configure(s_.vehicle, s_.goal, environment_for(s_), st) == sbmpo::Status::Solved;
+    ok_ = planner_->configure(s_.vehicle, s_.goal, environment_for(s_), st) == sbmpo::Status::Ok;
+    set_hints();
     return ok_;
   }
   SbmpoRun plan() {
     const auto& r = planner_->plan(s_.start);
+    last_ = &r;
     SbmpoRun out;
     out.solved = r.solved();
     out.status = sbmpo::to_string(r.status);
@@ -199,10 +209,12 @@ class SbmpoRendezvous {
     return out;
   }
   const Rendezvous& scenario() const noexcept { return s_; }
+  const sc::RendezvousPlanner<Env>::ResultType& last() const noexcept { return *last_; }
 
  private:
   Rendezvous s_;
   std::unique_ptr<sc::RendezvousPlanner<Env>> planner_;
+  const sc::RendezvousPlanner<Env>::ResultType* last_ = nullptr;
   bool ok_ = false;
 };
 

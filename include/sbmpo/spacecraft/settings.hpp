@@ -32,6 +32,21 @@ struct RendezvousSettings {
   int samples_per_expansion = 24;    //!< controls sampled per expanded vertex
   SamplerKind sampler = SamplerKind::CornersUniform;
   int corner_samples = 8;            //!< CornersUniform: how many of the samples are corners
+  //! Goal-directed samples per expansion: the heuristic's own optimal control (guidance/
+  //! samplers.hpp). 0 samples as the paper does.
+  int guided_samples = 0;
+  //! Goal-directed samples beyond the second aim beside the goal, offset across the line by
+  //! this fraction of the distance (detours; guidance/samplers.hpp).
+  double aim_offset = 0.3;
+  //! Step schedule: each edge lasts clamp(step_fraction × time to go, min_step_s, step_s);
+  //! step_fraction = 0 gives every edge step_s (the paper's fixed step).
+  double min_step_s = 5.0;
+  double step_fraction = 0.0;
+  //! Implicit grid coarsening with distance: a state d metres from the goal is keyed on cells
+  //! 2^L times the sizes below, L = floor(log2(d / grid_coarsening_m)) (clamped to
+  //! [0, max_grid_level]). 0: one resolution everywhere.
+  double grid_coarsening_m = 0.0;
+  int max_grid_level = 6;
   std::uint64_t seed = 1;
   double grid_position_m = 2.0;      //!< implicit-grid cell size of r (each axis), m
   double grid_velocity_mps = 0.05;   //!< of v, m/s (about a_max x step: one step moves one cell)
@@ -39,16 +54,29 @@ struct RendezvousSettings {
   double grid_angular_velocity_radps = 0.05;  //!< of omega, rad/s
   int max_iterations = 200000;
   int max_nodes = 300000;
-  double time_budget_s = 0.0;        //!< wall clock; 0 = none
-  double heuristic_weight = 1.0;     //!< f = g + w h (w > 1: weighted A*, documented as such)
+  //! Wall clock for the whole plan, s (0 = none). The default keeps every plan bounded.
+  double time_budget_s = 10.0;
+  double heuristic_weight = 1.0;     //!< f = g + w h for the first solution (w > 1: weighted A*)
+  double final_weight = 1.0;         //!< anytime: the weight falls toward this after each improvement
+  //! Anytime: expansions spent improving after the first solution (0: return the first).
+  int improve_iterations = 0;
+  //! Anytime: improve until time_budget_s instead (results then depend on the machine's speed).
+  bool improve_until_time_budget = false;
   //! Heuristic acceleration bounds of the body aligned with the target frame (tighter, but only
   //! near-optimistic when the body rotates; see MinTimeOptions / MinDistanceOptions).
   bool heuristic_assume_aligned = false;
+  //! Price on time added to the path-length objective, m per s (guidance/time_regularized.hpp):
+  //! makes rotating and waiting cost something, so the attitude goal is aimed for.
+  double distance_time_weight_mps = 0.01;
+  //! The same for the fuel objective, (m/s) per s: without it the fuel optimum drifts forever.
+  double fuel_time_weight_mps2 = 1e-4;
   bool synchronize_axes = true;      //!< min-time connection: straight, time-synchronised axes
-  bool goal_check_on_generation = true;
+  //! Also accept a generated, not yet selected, vertex in the goal. false (A*): only selected
+  //! vertices end the search, which keeps the solution optimal over the sampled graph for an
+  //! admissible heuristic and w = 1; true finds one sooner, possibly costlier.
+  bool goal_check_on_generation = false;
   bool analytic_connection = true;   //!< try RendezvousConnector on selected vertices
   int connect_every = 1;             //!< ... on every N-th expansion
-  int connect_patience = 0;          //!< expansions spent looking for a cheaper connection
   double connect_max_distance_m = std::numeric_limits<double>::infinity();
   double cruise_speed_mps = 0.0;     //!< straight-line connections: cruise cap (0 = none)
   ModelOptions model{};              //!< RK4 sub-steps and guards
