@@ -342,7 +342,7 @@ TEST(HcwModel, FreeSpacePlanReplayedInOrbitMissesTheGoal) {
   sc::RendezvousPlanner<> planner;
   const sc::GoalRegion goal = sc::paper_goal();
   ASSERT_EQ(planner.configure(sc::SpacecraftParams{}, goal, sc::NoObstacles{}, sc::RendezvousSettings{}),
-            sbmpo::Status::Solved);
+            sbmpo::Status::Ok);
   const auto& plan = planner.plan(sc::paper_start_state());
   ASSERT_TRUE(plan.solved());
   const HcwModel orbit(sc::SpacecraftParams{}, sc::NoObstacles{}, sc::RendezvousSettings{}.model, kHcw400);
