@@ -1,34 +1,103 @@
 #pragma once
 //! @file connector.hpp
-//! Analytic expansion for the rendezvous planner (the Connector interface of concepts.hpp): from
-//! a selected vertex, an open-loop manoeuvre that ends at the goal at rest and aligned. This is
-//! the "analytic expansion" of Hybrid A* / kinodynamic A*, a documented lever beyond the paper:
-//! the planner integrates the proposal through the real model with its obstacle checks, and
-//! keeps it only if every edge is valid and the end state is inside the goal tolerances.
+//! Analytic expansion for the rendezvous planner (the Connector interface of concepts.hpp):
+//! from a selected vertex, an open-loop manoeuvre that ends in the goal region, whatever the
+//! goal state is (any attitude, a velocity in any direction, a non-zero body rate) and whatever
+//! the relative-motion dynamics are (the `Dynamics` policy of dynamics.hpp: FreeSpace, Hcw, or
+//! another). This is the "analytic expansion" of Hybrid A* / kinodynamic A*, a lever beyond
+//! the paper: the planner integrates the proposal through the real model with its obstacle
+//! checks, and keeps it only if every edge is valid and the end state is in the goal.
 //!
-//! The manoeuvre is built in phases, each computed from the state the previous phase really
-//! reaches (the connector integrates its own proposal with the same RK4 model):
-//!   0. de-spin: torque against the body rate until it is zero;
-//!   1. (min-distance and min-fuel) brake: thrust against the velocity, attitude held, until
-//!      at rest, so the rest of the path is a straight line;
-//!   2. slew: rest-to-rest eigen-axis rotation to the goal attitude (bang-bang on the angle);
-//!   3. translate, with the attitude held:
-//!      - min-time: the per-axis time-optimal bang-bang of eq. (6) (any goal velocity);
-//!      - min-distance / min-fuel: a straight line to the goal, accelerate / (coast) / brake.
-//! In min-time mode the thrust is not idle during phases 0 and 2: every segment applies the
-//! current command of the per-axis bang-bang, rotated into the body frame at the segment's
-//! mid-attitude and scaled into the thrust box.
+//! ## Phases
+//! Each phase is computed from the state the previous one really reached: the connector flies
+//! its own proposal through `SpacecraftModel<NoObstacles, Dynamics>` (the same RK4, sub-steps
+//! and rate limit as the planner's model, given the same ModelOptions), segment by segment.
 //!
-//! Exactness: for an isotropic inertia (the paper's cube) phases 0 and 2 are exact rotations
-//! about a fixed axis; with a fixed attitude the translation under constant thrust is a
-//! polynomial that RK4 integrates exactly. For an anisotropic inertia the gyroscopic torque is
-//! fed forward per segment, which is approximate; the goal check then decides.
+//!   0. spin-up design (from the goal alone). To arrive at (q_g, ω_g) the body spins up about
+//!      the fixed body axis e = ω_g / |ω_g| at a constant rate of change α_s during the last
+//!      T_s = |ω_g| / α_s seconds, sweeping θ_s = |ω_g|² / (2 α_s). Because e is fixed in the
+//!      body and ω ∥ e, the attitude is q(t) = q_pre ⊗ exp(θ(t) e) (q' = ½ q ⊗ (0, ω)), so the
+//!      spin-up must start at rest at q_pre = q_g ⊗ exp(−θ_s e). Nothing thrusts during it, so
+//!      the translation must reach x_pre = Φ(T_s)⁻¹ x_g, the state that drifts onto x_g in T_s
+//!      (free space: r_g − v_g T_s, v_g).
+//!   1. de-spin: ω → 0 about the current rate's axis;
+//!   2. brake (min-distance; min-fuel in a non-rotating frame): thrust against v at the held
+//!      attitude until at rest in T, so that the translation can be a straight line;
+//!   3. slew: rest-to-rest rotation about the fixed body axis of q⁻¹ q_pre (triangular rate
+//!      profile, trapezoidal when the peak would pass 90 % of the model's rate limit);
+//!   4. translate to x_pre with the attitude held (ω = 0 relative to T; section below);
+//!   5. spin-up to ω_g about e (phase 0), thrust off.
+//! In min-time mode the thrust is not idle during phases 1 and 3: each segment applies the
+//! per-axis bang-bang command toward x_pre (target frame, with the acceleration every attitude
+//! allows, minus the natural acceleration), rotated into the body at the segment's reference
+//! mid-attitude and scaled into the thrust box. It is a head start; phase 4 lands.
 //!
-//! Rotating segments are at most `segment_s` long; translation segments are split to at most
-//! `segment_s` too so that obstacle checks along each edge keep their chord assumption.
+//! ## Rotations (phases 1, 3, 5)
+//! Every rotation follows a reference ω_ref(t) = s(t) e with e fixed in the body and s(t)
+//! piecewise linear. Its inverse dynamics (the model's rotational equation solved for τ) are
+//!   τ = J (ṡ e − ω × c_B) + ω_I × J ω_I − τ_nat,   c_B = R(q)ᵀ c,  ω_I = ω + c_B,
+//! which is J ṡ e + s² e × J e in free space: the gyroscopic feed-forward that an anisotropic
+//! body needs to turn about a non-principal axis, and, under HCW, the torque that holds the
+//! body at rest in the rotating frame. α = |ṡ| is the largest value for which this torque stays
+//! within `rotation_authority` of the torque box at the profile's corners (s at both ends,
+//! ±α, attitudes at the start, middle and end). Per segment the torque is fed forward at the
+//! reference mid-point and then corrected by Newton steps on the segment's end rate
+//! (Δτ = J (ω_target − ω_end) / h, up to four model integrations), so the rate lands on the
+//! reference at every segment end; the attitude follows to second order in the segment.
+//!
+//! ## Translation (phase 4)
+//! The attitude is held, so the thrust acceleration a_T = R(q) u / m is constant over each
+//! segment and the body thrust box {|u_i| <= u_max,i} is, in the body axes, a box of per-axis
+//! acceleration bounds b_i = u_max,i / m. The translation is a nominal piecewise-constant
+//! profile plus the least-squares correction of detail/zoh_transfer.hpp that makes it land on
+//! x_pre exactly under the policy's linear model (transition() and its ZOH); a candidate
+//! counts only if every corrected segment's body thrust m R(q)ᵀ a_k fits the box. Nominals:
+//!   - body-axis bang-bang (min-time): per body axis, the fixed-duration bang-bang of least
+//!     peak acceleration (detail/axis_profiles.hpp), all axes ending together at T (a
+//!     rest-to-rest manoeuvre is then a straight line); the acceleration the natural dynamics
+//!     add along this reference path is subtracted (feed-forward), so for a linear policy the
+//!     reference path is flown exactly in continuous time and the correction only removes the
+//!     zero-order-hold residual. T is searched upward from the free-space minimum time at the
+//!     full bounds (×1.04 steps, then bisection): the first feasible T. In free space the
+//!     minimum time itself is feasible and the manoeuvre is the exact time-optimal bang-bang
+//!     for the held attitude. With `alternate_profiles` every other attempt lets the axes
+//!     that end at rest use their own time-optimal profile (a curved path, for obstacles);
+//!   - straight line (min-distance, min-fuel in free space): from rest, accelerate / cruise /
+//!     brake along the line to x_pre with the acceleration the box allows along that line at
+//!     the held attitude (times a margin 1, 0.75, 0.5, 0.25 tried in turn when a natural
+//!     acceleration must be fought). Only when the goal velocity lies along the line;
+//!   - finite-burn two-impulse (min-fuel in a rotating frame, or off the line): the two
+//!     impulses of cw::two_impulse for duration T as two burns at 80 % of the box along their
+//!     directions, at the ends, with the correction weighted 100:1 onto the burns. T minimises
+//!     Δv + fuel_time_weight·T over a 32-point scan (geometric, from the minimum time to the
+//!     segment budget) refined by golden section;
+//!   - minimum energy (fallback of every objective): zero nominal, so the corrected sequence
+//!     is the minimum-energy ZOH control, on the first feasible T of a geometric scan.
+//! Objectives: MinTime tries body-axis bang-bang, then minimum energy; MinDistance the line,
+//! then the bang-bang, then minimum energy; MinFuel the line (free space), the two-impulse,
+//! the bang-bang, then minimum energy.
+//!
+//! ## What is exact and what is not
+//! Exact (to RK4 and rounding): the free-space translation (constant acceleration at a fixed
+//! attitude is a quadratic, which RK4 integrates exactly), the HCW translation up to RK4's
+//! ~1e-11 relative truncation (the ZOH model is exact for a linear policy), the drift during
+//! the spin-up. Approximate: the rotations' attitude within a segment for an anisotropic body
+//! or a rotating frame (the rate is corrected at every segment end; the attitude error this
+//! leaves is measured by the tests, ~1e-9 rad), and a non-linear policy (its transition() is
+//! a linearisation; one shooting refinement is made on the measured miss). Everything is
+//! checked: the connector declines (returns 0, last_report() says why) unless its own flight of
+//! the proposal ends in the goal.
+//!
+//! Segments are at most `segment_s` long (rotations at most `rotation_segment_s`) so the
+//! planner's obstacle checks along each edge keep their chord assumption; a manoeuvre that
+//! needs more segments than the capacity is declined.
+//!
+//! Real-time use: no allocation (fixed buffers sized by kMaxConnectSegments, ~30 kB in the
+//! object), no exceptions, and every float-to-int conversion is range-checked first.
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include <Eigen/Core>
@@ -37,8 +106,13 @@
 #include "sbmpo/models/bang_bang.hpp"
 #include "sbmpo/params.hpp"
 #include "sbmpo/spacecraft/attitude.hpp"
-#include "sbmpo/spacecraft/goal.hpp"
+#include "sbmpo/spacecraft/dynamics/cw.hpp"
+#include "sbmpo/spacecraft/dynamics/dynamics.hpp"
+#include "sbmpo/spacecraft/dynamics/free_space.hpp"
 #include "sbmpo/spacecraft/dynamics/model.hpp"
+#include "sbmpo/spacecraft/goal.hpp"
+#include "sbmpo/spacecraft/guidance/detail/axis_profiles.hpp"
+#include "sbmpo/spacecraft/guidance/detail/zoh_transfer.hpp"
 #include "sbmpo/spacecraft/params.hpp"
 #include "sbmpo/spacecraft/settings.hpp"
 #include "sbmpo/spacecraft/state.hpp"
@@ -48,42 +122,123 @@ namespace sbmpo::spacecraft {
 struct ConnectorOptions {
   Objective objective = Objective::MinTime;
   double segment_s = 2.0;  //!< longest segment of the proposal, s
+  //! Longest segment of a rotation phase, s (and at most segment_s): shorter segments follow
+  //! the rate reference more closely.
+  double rotation_segment_s = 2.0;
   //! Decline (return 0) from vertices farther than this from the goal, m. Infinite: always try.
   double max_distance_m = std::numeric_limits<double>::infinity();
-  //! Min-fuel and min-distance: cap on the cruise speed of the straight line, m/s (<= 0: none,
-  //! i.e. accelerate then brake). A cap trades time for delta-v.
+  //! Straight-line connections: cap on the cruise speed, m/s (<= 0: none, except that min-fuel
+  //! then cruises at sqrt(fuel_time_weight L / 2), the speed that minimises Δv + weight T).
   double cruise_speed_mps = 0.0;
-  //! Fraction of the thrust and torque boxes the proposal may use (< 1 leaves room for the
-  //! small attitude errors of the rotation phases, so the body-frame command stays in the box).
+  //! Min-fuel: price on time, (m/s) per s, as RendezvousSettings::fuel_time_weight_mps2; it
+  //! picks the duration of the transfer (0: cheapest Δv within the segment budget).
+  double fuel_time_weight_mps2 = 1e-4;
+  //! Fraction of the thrust and torque boxes any segment may use (a hard clamp).
   double authority = 0.999;
-  //! Min-time: give the axes that are not the bottleneck a gentler bang-bang that ends at the
-  //! same time as the slowest axis (same duration, straighter and shorter path; a rest-to-rest
-  //! manoeuvre becomes a straight line).
+  //! Fraction of the torque box the rotation profiles are designed with; the rest is room for
+  //! the per-segment corrections and the frame-rate terms sampled at three attitudes only.
+  double rotation_authority = 0.9;
+  //! Min-time: all body axes end together (a rest-to-rest manoeuvre is a straight line).
   bool synchronize_axes = true;
-  //! With synchronize_axes: alternate the straight (synchronised) and the per-axis (curved)
-  //! profile from one attempt to the next, so a straight line blocked by an obstacle does not
-  //! rule out the curved arc around it.
+  //! With synchronize_axes: alternate the straight (synchronised) and the curved (each axis
+  //! that ends at rest on its own time-optimal profile) translation from one attempt to the
+  //! next, so a straight line blocked by an obstacle does not rule out the arc around it.
   bool alternate_profiles = true;
+  //! Min-time: thrust toward the goal during the de-spin and the slew (a head start).
+  bool thrust_during_rotation = true;
+  //! Translation: active-set passes that clip a corrected sequence into the thrust box and
+  //! correct it again (detail/zoh_transfer.hpp, fit_box); 0: the plain correction must fit.
+  int box_fit_passes = 4;
+  //! Decline unless the connector's own flight of the proposal ends in the goal (it is the
+  //! planner's flight bit for bit when both models have the same parameters and options).
+  bool verify_goal = true;
 };
 
+//! Why the last call returned what it did. Every decline has one of these reasons.
+enum class ConnectStatus : std::uint8_t {
+  Connected,            //!< a proposal was written and its flight ends in the goal
+  NotAttempted,         //!< no call yet
+  InvalidInput,         //!< non-finite or non-unit-quaternion state, unusable goal, params,
+                        //!< dynamics, or no buffer (null pointers, capacity < 1)
+  TooFar,               //!< farther from the goal than max_distance_m
+  GoalRateUnreachable,  //!< |ω_goal| at or beyond 99.9 % of the model's body-rate limit, or a
+                        //!< rate the torque box cannot spin up to (gyroscopic torque)
+  StartRateTooHigh,     //!< the torque box cannot de-spin this start rate (gyroscopic torque)
+  ExceedsCapacity,      //!< a phase needs more segments than the capacity left (too far, too
+                        //!< fast, or too weak for segment_s and capacity)
+  NoFeasibleTransfer,   //!< no translation duration within the segment budget fits the box
+  ModelRejected,        //!< an edge of the connector's own flight was invalid (rate limit,
+                        //!< non-finite state)
+  MissedGoal,           //!< the connector's own flight ends outside the goal tolerances
+  AlreadyAtGoal,        //!< the start is the goal state (to 1e-9): nothing to fly (the
+                        //!< planner's own goal test takes such a vertex)
+};
+
+inline const char* to_string(ConnectStatus s) noexcept {
+  switch (s) {
+    case ConnectStatus::Connected: return "connected";
+    case ConnectStatus::NotAttempted: return "not_attempted";
+    case ConnectStatus::InvalidInput: return "invalid_input";
+    case ConnectStatus::TooFar: return "too_far";
+    case ConnectStatus::GoalRateUnreachable: return "goal_rate_unreachable";
+    case ConnectStatus::StartRateTooHigh: return "start_rate_too_high";
+    case ConnectStatus::ExceedsCapacity: return "exceeds_capacity";
+    case ConnectStatus::NoFeasibleTransfer: return "no_feasible_transfer";
+    case ConnectStatus::ModelRejected: return "model_rejected";
+    case ConnectStatus::MissedGoal: return "missed_goal";
+    case ConnectStatus::AlreadyAtGoal: return "already_at_goal";
+  }
+  return "unknown";
+}
+
+//! The translation nominal the last proposal used (file comment).
+enum class TransferKind : std::uint8_t {
+  None,               //!< no translation was needed (or none was built)
+  BodyAxisBangBang,   //!< synchronised body-axis bang-bang
+  CurvedBangBang,     //!< axes ending at rest on their own time-optimal profiles
+  StraightLine,       //!< accelerate / cruise / brake along the line
+  FiniteBurnTwoImpulse,
+  MinimumEnergy,
+};
+
+//! What the last call did: the reason, and for a connection its size, duration and cost.
+struct ConnectReport {
+  ConnectStatus status = ConnectStatus::NotAttempted;
+  TransferKind transfer = TransferKind::None;
+  int segments = 0;
+  double duration_s = 0.0;      //!< the whole proposal
+  double translation_s = 0.0;   //!< phase 4
+  double spin_up_s = 0.0;       //!< phase 5
+  double delta_v_mps = 0.0;     //!< Σ |u| dt / m (L2)
+};
+
+//! The analytic connector for the dynamics policy `Dynamics` (file comment).
+template <class Dynamics = FreeSpace>
 class RendezvousConnector {
+  static_assert(check_dynamics<Dynamics>::value, "Dynamics interface check (dynamics.hpp)");
+
  public:
+  using DynamicsType = Dynamics;
+  using Model = SpacecraftModel<NoObstacles, Dynamics>;
+
   RendezvousConnector() : RendezvousConnector(SpacecraftParams{}, GoalRegion{}) {}
-  //! `model_options` must be those of the planner's model, so that the connector's own
-  //! integration of its proposal matches the planner's exactly.
+  //! `model_options` and `dynamics` must be those of the planner's model, so that the
+  //! connector's own flight of its proposal matches the planner's exactly.
   RendezvousConnector(const SpacecraftParams& params, const GoalRegion& goal,
                       const ConnectorOptions& options = ConnectorOptions{},
-                      const ModelOptions& model_options = ModelOptions{})
-      : model_(params, NoObstacles{}, model_options), goal_(goal), opt_(options) {
-    const double k = opt_.authority;
-    umax_ = params.max_thrust_N * k;
-    taumax_ = params.max_torque_Nm * k;
-    inv_m_ = 1.0 / params.mass_kg;
+                      const ModelOptions& model_options = ModelOptions{},
+                      const Dynamics& dynamics = Dynamics{})
+      : model_(params, NoObstacles{}, model_options, dynamics), goal_(goal), opt_(options) {
+    mass_kg_ = params.mass_kg;
     J_ = params.inertia_kgm2;
   }
 
   const ConnectorOptions& options() const noexcept { return opt_; }
   ConnectorOptions& options() noexcept { return opt_; }
+  const Model& model() const noexcept { return model_; }
+  const GoalRegion& goal() const noexcept { return goal_; }
+  //! The reason and the figures of the last call.
+  const ConnectReport& last_report() const noexcept { return report_; }
 
   //! Called by the planner at the start of every plan: the profile alternation restarts, so a
   //! plan depends only on its inputs and seed, not on the plans before it.
@@ -91,277 +246,714 @@ class RendezvousConnector {
   //! Called by the planner's set_goal(): the goal every proposal must end in.
   void set_goal(const GoalRegion& goal) noexcept { goal_ = goal; }
 
-  //! Connector interface. Returns the number of segments written, 0 to decline.
-  int operator()(const State& from, Control* u, double* dt, int capacity) noexcept {
-    if (!goal_.angular_velocity_radps.isZero(0.0)) return 0;  // only goals with zero body rate
-    if ((from.segment<3>(kPos) - goal_.position_m).norm() > opt_.max_distance_m) return 0;
-    out_u_ = u;
-    out_dt_ = dt;
-    cap_ = capacity;
+  //! Connector interface: writes at most `capacity` (control, duration) pairs to `u`, `dt_s`
+  //! and returns how many, or 0 to decline (last_report().status says why).
+  int operator()(const State& from, Control* u, double* dt_s, int capacity) noexcept {
+    report_ = ConnectReport{};
     n_ = 0;
-    x_ = from;
-    const bool timed = opt_.objective == Objective::MinTime;
-    sync_now_ = opt_.synchronize_axes && !(opt_.alternate_profiles && (attempt_++ & 1u));
-    if (timed) synchronize();
-    if (!despin(timed)) return 0;
-    if (!timed && !brake()) return 0;
-    if (!slew(timed)) return 0;
-    if (!(timed ? translate_min_time() : translate_straight())) return 0;
+    const ConnectStatus st = connect(from, u, dt_s, capacity);
+    report_.status = st;
+    if (st != ConnectStatus::Connected) {
+      report_.segments = 0;
+      return 0;
+    }
+    report_.segments = n_;
     return n_;
   }
 
  private:
-  // ---- helpers --------------------------------------------------------------------------------
-  //! Pieces of at most segment_s for a phase of T seconds, or -1 when T is not finite or needs
-  //! more pieces than the planner accepts (the float-to-int conversion stays in range).
-  int pieces_for(double T) const noexcept {
-    const double n = std::ceil(T / opt_.segment_s - 1e-9);
-    if (!(n <= static_cast<double>(kMaxConnectSegments))) return -1;
-    return n < 1.0 ? 1 : static_cast<int>(n);
-  }
-  //! Append (u, T) split into pieces of at most segment_s, integrating each through the model.
-  bool emit(const Control& c, double T) noexcept {
-    if (!(T > 0.0)) return true;
-    if (!std::isfinite(T)) return false;
-    const int pieces = pieces_for(T);
-    if (pieces < 0 || n_ + pieces > cap_) return false;
-    const double h = T / pieces;
-    for (int i = 0; i < pieces; ++i) {
-      out_u_[n_] = c;
-      out_dt_[n_] = h;
-      ++n_;
-      x_ = model_.step(x_, c, h);
-    }
-    return true;
-  }
-  Eigen::Vector3d pos() const noexcept { return x_.segment<3>(kPos); }
-  Eigen::Vector3d vel() const noexcept { return x_.segment<3>(kVel); }
-  Quat quat() const noexcept { return x_.segment<4>(kQuat); }
-  Eigen::Vector3d omega() const noexcept { return x_.segment<3>(kOmega); }
+  using Vec3 = Eigen::Vector3d;
 
-  //! Largest s >= 0 with |s b_i| <= lim_i for all i (s = inf for b = 0).
-  static double box_scale(const Eigen::Vector3d& b, const Eigen::Vector3d& lim) noexcept {
+  // ---- limits and small helpers --------------------------------------------------------------
+  const SpacecraftParams& params() const noexcept { return model_.params(); }
+  Vec3 thrust_box_N() const noexcept { return params().max_thrust_N * clamp01(opt_.authority); }
+  Vec3 torque_box_Nm() const noexcept { return params().max_torque_Nm * clamp01(opt_.authority); }
+  Vec3 rotation_box_Nm() const noexcept {
+    return params().max_torque_Nm * std::fmin(clamp01(opt_.rotation_authority), clamp01(opt_.authority));
+  }
+  static double clamp01(double k) noexcept { return k > 0.0 && k <= 1.0 ? k : (k > 1.0 ? 1.0 : 0.999); }
+  double seg_s() const noexcept { return opt_.segment_s > 0.0 && std::isfinite(opt_.segment_s) ? opt_.segment_s : 2.0; }
+  double rot_seg_s() const noexcept {
+    const double r = opt_.rotation_segment_s > 0.0 && std::isfinite(opt_.rotation_segment_s) ? opt_.rotation_segment_s : 2.0;
+    return std::fmin(r, seg_s());
+  }
+  //! Largest s >= 0 with |s b_i| <= lim_i for all i (inf for b = 0).
+  static double box_scale(const Vec3& b, const Vec3& lim) noexcept {
     double s = std::numeric_limits<double>::infinity();
     for (int i = 0; i < 3; ++i)
-      if (b[i] != 0.0) s = std::min(s, lim[i] / std::fabs(b[i]));
+      if (b[i] != 0.0) s = std::fmin(s, lim[i] / std::fabs(b[i]));
     return s;
   }
+  //! v scaled down uniformly into the box lim (direction kept); zero if not finite.
+  static Vec3 into_box(const Vec3& v, const Vec3& lim) noexcept {
+    if (!v.allFinite()) return Vec3::Zero();
+    const double s = box_scale(v, lim);
+    return s < 1.0 ? Vec3(v * s) : v;
+  }
+  //! Pieces of at most seg for a phase of T seconds, or -1 when T is not finite or needs more
+  //! than `room` pieces (the float-to-int conversion is checked before it is made).
+  static int pieces_for(double T, double seg, int room) noexcept {
+    if (!(T >= 0.0) || !std::isfinite(T)) return -1;
+    const double n = std::ceil(T / seg - 1e-9);
+    if (!(n <= static_cast<double>(room))) return -1;
+    return n < 1.0 ? 1 : static_cast<int>(n);
+  }
+  int room() const noexcept { return cap_ - n_; }
 
-  //! Per-target-axis acceleration bounds of the aligned vehicle, m/s^2.
-  Eigen::Vector3d aligned_accel() const noexcept { return umax_ * inv_m_; }
-
-  //! Body thrust for the target-frame acceleration a_T at attitude q, scaled into the box.
-  Eigen::Vector3d thrust_for(const Eigen::Vector3d& a_T, const Quat& q) const noexcept {
-    const Eigen::Vector3d b = rotation_matrix(q).transpose() * (a_T / inv_m_);
-    const double s = box_scale(b, umax_);
-    return s < 1.0 ? Eigen::Vector3d(b * s) : b;
+  Vec3 pos() const noexcept { return x_.segment<3>(kPos); }
+  Vec3 vel() const noexcept { return x_.segment<3>(kVel); }
+  Quat quat() const noexcept { return x_.segment<4>(kQuat); }
+  Vec3 omega() const noexcept { return x_.segment<3>(kOmega); }
+  const Dynamics& dyn() const noexcept { return model_.dynamics(); }
+  Vec3 natural_accel(const Vec3& r, const Vec3& v) const noexcept {
+    if constexpr (std::is_same<Dynamics, FreeSpace>::value) {
+      (void)r;
+      (void)v;
+      return Vec3::Zero();
+    } else {
+      return dyn().natural_acceleration_mps2(r, v);
+    }
   }
 
-  //! Per-axis bang-bang profiles from the current state to the goal, with the per-axis
-  //! acceleration bounds accel_[i] (set by synchronize()).
-  void axis_profiles(BangBangProfile* out) const noexcept {
-    for (int i = 0; i < 3; ++i)
-      out[i] = bang_bang_profile(x_[kPos + i], x_[kVel + i], goal_.position_m[i],
-                                 goal_.velocity_mps[i], accel_[i], accel_[i]);
+  //! The model's rotational equation solved for the torque (file comment, "Rotations").
+  Vec3 inverse_dynamics(const Vec3& w, const Quat& q, const Vec3& wdot, const Vec3& r) const noexcept {
+    if constexpr (!Dynamics::kRotatingFrame) {
+      (void)q;
+      (void)r;
+      return J_ * wdot + w.cross(J_ * w);
+    } else {
+      const Vec3 cB = rotation_matrix(q).transpose() * dyn().frame_rate_T_radps();
+      const Vec3 wI = w + cB;
+      return J_ * (wdot - w.cross(cB)) + wI.cross(J_ * wI) - dyn().natural_torque_Nm(r, q, J_);
+    }
   }
 
-  //! Set accel_ to the aligned bounds, then (synchronize_axes) lower the bound of each
-  //! non-bottleneck axis to the smallest that still arrives with the bottleneck axis, by
-  //! bisection (the minimum time falls monotonically as the bound grows).
-  void synchronize() noexcept {
-    accel_ = aligned_accel();
-    if (!sync_now_) return;
-    BangBangProfile p[3];
-    axis_profiles(p);
-    double T = 0.0;
-    for (int i = 0; i < 3; ++i)
-      if (p[i].feasible) T = std::max(T, p[i].total());
+  // ---- emission ------------------------------------------------------------------------------
+  //! Fly (u, h) through the model from x_ and append it; false (status set) when the model
+  //! rejects the edge or the buffer is full.
+  bool append(const Control& c, double h, const State& next) noexcept {
+    if (n_ >= cap_) return fail(ConnectStatus::ExceedsCapacity);
+    out_u_[n_] = c;
+    out_dt_[n_] = h;
+    ++n_;
+    x_ = next;
+    report_.duration_s += h;
+    report_.delta_v_mps += c.segment<3>(kThrust).norm() * h / mass_kg_;
+    return true;
+  }
+  bool fail(ConnectStatus s) noexcept {
+    status_ = s;
+    return false;
+  }
+
+  //! One segment of h seconds with body thrust `thrust_B` and the torque that brings the body
+  //! rate to `w_target` at the segment's end while following the reference (mid-point rate
+  //! and attitude `q_mid`): inverse-dynamics feed-forward, then Newton steps on the end rate.
+  bool emit_tracked(const Vec3& thrust_B, const Vec3& w_target, const Quat& q_mid, double h) noexcept {
+    if (!(h > 0.0) || !std::isfinite(h)) return fail(ConnectStatus::ExceedsCapacity);
+    if (n_ >= cap_) return fail(ConnectStatus::ExceedsCapacity);
+    const Vec3 w0 = omega();
+    const Vec3 w_mid = 0.5 * (w0 + w_target);
+    Vec3 tau = inverse_dynamics(w_mid, q_mid, (w_target - w0) / h, pos());
+    Control c = Control::Zero();
+    c.segment<3>(kThrust) = clamp_box(thrust_B, thrust_box_N());
+    State next;
+    const double tol = 1e-15 + 1e-13 * w_target.norm();
+    for (int it = 0; it < 4; ++it) {
+      c.segment<3>(kTorque) = clamp_box(tau, torque_box_Nm());
+      if (!model_.propagate(x_, c, h, next)) return fail(ConnectStatus::ModelRejected);
+      const Vec3 err = w_target - next.segment<3>(kOmega);
+      if (!(err.norm() > tol)) break;
+      tau += J_ * err / h;
+    }
+    return append(c, h, next);
+  }
+  static Vec3 clamp_box(const Vec3& v, const Vec3& lim) noexcept {
+    Vec3 o;
     for (int i = 0; i < 3; ++i) {
-      if (!p[i].feasible || p[i].total() >= T * (1.0 - 1e-9)) continue;
-      double lo = 0.0, hi = accel_[i];
-      for (int it = 0; it < 40; ++it) {
+      const double x = std::isfinite(v[i]) ? v[i] : 0.0;
+      o[i] = x > lim[i] ? lim[i] : (x < -lim[i] ? -lim[i] : x);
+    }
+    return o;
+  }
+
+  //! Body thrust (N) for the target-frame acceleration a_T at attitude q, scaled into the box.
+  Vec3 thrust_for(const Vec3& a_T, const Quat& q) const noexcept {
+    return into_box(Vec3(rotation_matrix(q).transpose() * (a_T * mass_kg_)), thrust_box_N());
+  }
+
+  //! Min-time head start during rotations: the per-axis bang-bang acceleration toward x_pre
+  //! averaged over the next h seconds, with the bound every attitude allows (min_i b_i), minus
+  //! the natural acceleration (target frame, m/s²).
+  Vec3 head_start_accel(double h) const noexcept {
+    const Vec3 box = thrust_box_N();
+    const double b = box.minCoeff() / mass_kg_;
+    Vec3 a = Vec3::Zero();
+    for (int i = 0; i < 3; ++i) {
+      const BangBangProfile p =
+          bang_bang_profile(x_[kPos + i], x_[kVel + i], xpre_[i], xpre_[3 + i], b, b);
+      if (!p.feasible) continue;
+      const double h1 = std::fmin(p.t1, h);
+      const double h2 = std::fmin(p.t2, std::fmax(0.0, h - h1));
+      a[i] = (p.a1 * h1 + p.a2 * h2) / h;
+    }
+    return a - natural_accel(pos(), vel());
+  }
+
+  // ---- rotations -----------------------------------------------------------------------------
+  //! Torque check of a rotation reference about e: at s in {s_a, s_b}, ṡ = each of `sdots`, at
+  //! the attitudes qs, the inverse-dynamics torque fits rotation_box_Nm().
+  bool rotation_fits(const Vec3& e, double s_a, double s_b, const double* sdots, int nsd,
+                     const Quat* qs, int nq) const noexcept {
+    const Vec3 lim = rotation_box_Nm();
+    const double ss[2] = {s_a, s_b};
+    for (int iq = 0; iq < nq; ++iq)
+      for (double s : ss)
+        for (int k = 0; k < nsd; ++k) {
+          const Vec3 tau = inverse_dynamics(s * e, qs[iq], sdots[k] * e, pos());
+          for (int i = 0; i < 3; ++i)
+            if (!(std::fabs(tau[i]) <= lim[i])) return false;
+        }
+    return true;
+  }
+  //! The body-rate ceiling of the rotation references: 90 % of the model's limit.
+  double rate_cap_radps() const noexcept {
+    const double lim = model_.options().max_angular_rate_radps;
+    return lim > 0.0 && std::isfinite(lim) ? 0.9 * lim : std::numeric_limits<double>::infinity();
+  }
+  //! Largest α (rad/s²) for the rotation about e whose peak rate is peak(α) (file comment).
+  template <class Peak>
+  double design_alpha(const Vec3& e, double s_start, const Peak& peak, bool both_signs,
+                      bool decelerate, const Quat* qs, int nq) const noexcept {
+    double alpha = box_scale(J_ * e, rotation_box_Nm());
+    if (!(alpha > 0.0) || !std::isfinite(alpha)) return 0.0;
+    for (int it = 0; it < 80; ++it) {
+      const double sd[2] = {decelerate ? -alpha : alpha, decelerate ? alpha : -alpha};
+      if (rotation_fits(e, s_start, peak(alpha), sd, both_signs ? 2 : 1, qs, nq)) return alpha;
+      alpha *= 0.8;
+    }
+    return 0.0;
+  }
+
+  //! Follow ω_ref = s(t) e from s0 through `arcs` arcs of constant ṡ (rad/s², s), the attitude
+  //! reference being q_start ⊗ exp(θ(t) e). Thrust: the head start (when `thrust`) or none.
+  bool track_rotation(const Vec3& e, double s0, const double* sdot, const double* dur, int arcs,
+                      bool thrust) noexcept {
+    const Quat q0 = quat();
+    double s = s0, theta = 0.0;
+    for (int a = 0; a < arcs; ++a) {
+      if (!(dur[a] > 0.0)) continue;
+      const int pieces = pieces_for(dur[a], rot_seg_s(), room() - reserve_);
+      if (pieces < 0) return fail(ConnectStatus::ExceedsCapacity);
+      const double h = dur[a] / pieces;
+      for (int i = 0; i < pieces; ++i) {
+        const double s_end = s + sdot[a] * h;
+        const double th_mid = theta + 0.5 * s * h + 0.125 * sdot[a] * h * h;
+        const Quat q_mid = quat_multiply(q0, quat_from_rotation_vector_rad(th_mid * e));
+        const Vec3 thr = thrust ? thrust_for(head_start_accel(h), q_mid) : Vec3::Zero();
+        if (!emit_tracked(thr, s_end * e, q_mid, h)) return false;
+        theta += s * h + 0.5 * sdot[a] * h * h;
+        s = s_end;
+      }
+    }
+    return true;
+  }
+
+  //! Phase 1: bring the body rate to zero about its own axis.
+  bool despin(bool thrust) noexcept {
+    const Vec3 w = omega();
+    const double s0 = w.norm();
+    if (!(s0 > 1e-15)) return true;
+    const Vec3 e = w / s0;
+    const Quat qs[1] = {quat()};
+    const double alpha =
+        design_alpha(e, s0, [](double) noexcept { return 0.0; }, false, true, qs, 1);
+    if (!(alpha > 0.0)) return fail(ConnectStatus::StartRateTooHigh);
+    const double sd[1] = {-alpha}, du[1] = {s0 / alpha};
+    return track_rotation(e, s0, sd, du, 1, thrust);
+  }
+
+  //! Phase 3: rest-to-rest rotation to q_target about the fixed body axis of q⁻¹ q_target.
+  bool slew(const Quat& q_target, bool thrust) noexcept {
+    const Vec3 phi = rotation_vector_rad(quat_multiply(quat_conjugate(quat()), q_target));
+    const double theta = phi.norm();
+    if (!(theta > 1e-12)) return true;
+    const Vec3 e = phi / theta;
+    const Quat q_now = quat();
+    const Quat qs[3] = {q_now, quat_multiply(q_now, quat_from_rotation_vector_rad(0.5 * theta * e)),
+                        q_target};
+    const double cap = rate_cap_radps();
+    const auto peak = [theta, cap](double a) noexcept { return std::fmin(std::sqrt(a * theta), cap); };
+    const double alpha = design_alpha(e, 0.0, peak, true, false, qs, 3);
+    if (!(alpha > 0.0)) return fail(ConnectStatus::StartRateTooHigh);
+    double sd[3], du[3];
+    int arcs;
+    if (alpha * theta <= cap * cap) {  // triangular
+      const double ta = std::sqrt(theta / alpha);
+      sd[0] = alpha, du[0] = ta, sd[1] = -alpha, du[1] = ta;
+      arcs = 2;
+    } else {  // trapezoidal: accelerate to the cap, coast, brake
+      const double ta = cap / alpha, th_a = 0.5 * cap * cap / alpha;
+      sd[0] = alpha, du[0] = ta, sd[1] = 0.0, du[1] = (theta - 2.0 * th_a) / cap;
+      sd[2] = -alpha, du[2] = ta;
+      arcs = 3;
+    }
+    return track_rotation(e, 0.0, sd, du, arcs, thrust);
+  }
+
+  // ---- translation ---------------------------------------------------------------------------
+  //! Phase 2: thrust against v at the held attitude until at rest in T: each segment asks for
+  //! the uniform deceleration that stops at the planned end, plus the natural acceleration.
+  bool brake() noexcept {
+    const Vec3 v = vel();
+    const double vn = v.norm();
+    if (!(vn > 1e-12)) return true;
+    const Quat q = quat();
+    const double a = box_scale(rotation_matrix(q).transpose() * (-v / vn), thrust_box_N()) / mass_kg_;
+    if (!(a > 0.0) || !std::isfinite(a)) return fail(ConnectStatus::NoFeasibleTransfer);
+    const double T = vn / a;
+    const int pieces = pieces_for(T, seg_s(), room() - reserve_);
+    if (pieces < 0) return fail(ConnectStatus::ExceedsCapacity);
+    const double h = T / pieces;
+    for (int i = 0; i < pieces; ++i) {
+      const double left = T - i * h;
+      const Vec3 a_T = -vel() / left - natural_accel(pos(), vel());
+      if (!emit_tracked(thrust_for(a_T, q), Vec3::Zero(), q, h)) return false;
+    }
+    return true;
+  }
+
+  struct TranslationTask {
+    double x0[6], xf[6];
+    Eigen::Matrix3d R;       //!< held attitude, body to T
+    Vec3 b;                  //!< body-axis acceleration bounds, m/s²
+    double T0 = 0.0;         //!< free-space minimum time at the bounds b, s
+    double T_budget = 0.0;   //!< longest duration the segment budget allows, s
+    int budget = 0;          //!< segments available
+  };
+
+  //! Body thrust of target-frame acceleration a within the box (tolerance 1e-9 relative)?
+  bool fits(const TranslationTask& t, const Vec3& a) const noexcept {
+    const Vec3 u = t.R.transpose() * (a * mass_kg_);
+    const Vec3 box = thrust_box_N();
+    for (int i = 0; i < 3; ++i)
+      if (!(std::fabs(u[i]) <= box[i] * (1.0 + 1e-9))) return false;
+    return true;
+  }
+  //! Correct the nominal on transfer_ to land exactly and check the box.
+  bool finish_candidate(const TranslationTask& t) noexcept {
+    transfer_.discretize(dyn());
+    transfer_.set_attitude(t.R);
+    if (!transfer_.correct(t.x0, t.xf, 1e-9, 1e-12)) return false;
+    return transfer_.fit_box(t.x0, t.xf, t.b, opt_.box_fit_passes, 1e-3, 1e-9, 1e-12);
+  }
+
+  //! Nominal: per body axis fixed-duration (or curved: time-optimal then rest) bang-bang of
+  //! duration T, minus the natural acceleration along the reference path.
+  bool build_bang_bang(const TranslationTask& t, double T, bool curved) noexcept {
+    detail::AxisProfile prof[3];
+    double p0[3], w0[3], pf[3], wf[3];
+    for (int i = 0; i < 3; ++i) {
+      p0[i] = w0[i] = pf[i] = wf[i] = 0.0;
+      for (int j = 0; j < 3; ++j) {  // body coordinates: Rᵀ r
+        p0[i] += t.R(j, i) * t.x0[j];
+        w0[i] += t.R(j, i) * t.x0[3 + j];
+        pf[i] += t.R(j, i) * t.xf[j];
+        wf[i] += t.R(j, i) * t.xf[3 + j];
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      if (curved && std::fabs(wf[i]) <= 1e-12) prof[i] = detail::min_time_then_rest(p0[i], w0[i], pf[i], wf[i], t.b[i], T);
+      if (!prof[i].ok) prof[i] = detail::fixed_time_bang_bang(p0[i], w0[i], pf[i], wf[i], T);
+      if (!prof[i].ok) return false;
+    }
+    double brk[3 * detail::AxisProfile::kMaxArcs + 1];
+    int nb = 0;
+    for (int i = 0; i < 3; ++i) {
+      double c = 0.0;
+      for (int a = 0; a < prof[i].arcs; ++a) {
+        c += prof[i].duration_s[a];
+        if (c < T * (1.0 - 1e-12)) brk[nb++] = c;
+      }
+    }
+    brk[nb++] = T;
+    for (int i = 1; i < nb; ++i)  // insertion sort (at most 10 entries)
+      for (int j = i; j > 0 && brk[j - 1] > brk[j]; --j) {
+        const double tmp = brk[j];
+        brk[j] = brk[j - 1];
+        brk[j - 1] = tmp;
+      }
+    transfer_.clear();
+    double prev = 0.0;
+    for (int k = 0; k < nb; ++k) {
+      if (brk[k] - prev <= 1e-9 * (1.0 + T)) continue;
+      if (!transfer_.add_piece(brk[k] - prev, seg_s(), t.budget)) return false;
+      prev = brk[k];
+    }
+    if (transfer_.segments() == 0) return false;
+    for (int k = 0; k < transfer_.segments(); ++k) {
+      const double tm = transfer_.start_s(k) + 0.5 * transfer_.segment_s(k);
+      Vec3 aB, pB, vB;
+      for (int i = 0; i < 3; ++i) {
+        aB[i] = prof[i].accel_at(tm);
+        prof[i].state_at(p0[i], w0[i], tm, pB[i], vB[i]);
+      }
+      transfer_.accel_T_mps2(k) = t.R * aB - natural_accel(t.R * pB, t.R * vB);
+    }
+    return finish_candidate(t);
+  }
+
+  //! Nominal: along the line to x_pre from (near) rest, with the line's acceleration times
+  //! `margin`, minus the natural acceleration along it. Requires the goal velocity on the line.
+  bool build_line(const TranslationTask& t, double margin) noexcept {
+    const Vec3 r0(t.x0[0], t.x0[1], t.x0[2]), v0(t.x0[3], t.x0[4], t.x0[5]);
+    const Vec3 rf(t.xf[0], t.xf[1], t.xf[2]), vf(t.xf[3], t.xf[4], t.xf[5]);
+    const Vec3 d = rf - r0;
+    const double L = d.norm();
+    if (!(L > 1e-9)) return false;
+    const Vec3 dir = d / L;
+    const double vf_l = vf.dot(dir), v0_l = v0.dot(dir);
+    if ((vf - vf_l * dir).norm() > 1e-9 * (1.0 + vf.norm())) return false;  // goal velocity off the line
+    if ((v0 - v0_l * dir).norm() > 1e-4) return false;                       // not (nearly) at rest
+    const double a = box_scale(t.R.transpose() * dir, thrust_box_N()) / mass_kg_ * margin;
+    if (!(a > 0.0) || !std::isfinite(a)) return false;
+    double cruise = opt_.cruise_speed_mps;
+    if (!(cruise > 0.0) && opt_.objective == Objective::MinFuel && opt_.fuel_time_weight_mps2 > 0.0)
+      cruise = std::sqrt(0.5 * opt_.fuel_time_weight_mps2 * L);
+    if (cruise > 0.0) cruise = std::fmax(cruise, L / (0.9 * t.T_budget));  // fit the budget
+    const detail::AxisProfile p = detail::line_profile(L, v0_l, vf_l, a, cruise);
+    if (!p.ok) return false;
+    transfer_.clear();
+    for (int k = 0; k < p.arcs; ++k)
+      if (!transfer_.add_piece(p.duration_s[k], seg_s(), t.budget)) return false;
+    if (transfer_.segments() == 0) return false;
+    for (int k = 0; k < transfer_.segments(); ++k) {
+      const double tm = transfer_.start_s(k) + 0.5 * transfer_.segment_s(k);
+      double s, sv;
+      p.state_at(0.0, v0_l, tm, s, sv);
+      transfer_.accel_T_mps2(k) = p.accel_at(tm) * dir - natural_accel(r0 + s * dir, sv * dir);
+    }
+    return finish_candidate(t);
+  }
+
+  //! Nominal: zero, N >= 2 equal segments (the corrected sequence is the minimum-energy one).
+  bool build_min_energy(const TranslationTask& t, double T) noexcept {
+    transfer_.clear();
+    const double seg = std::fmin(seg_s(), 0.5 * T);
+    if (!transfer_.add_piece(T, seg, t.budget)) return false;
+    return finish_candidate(t);
+  }
+
+  //! Nominal: the two impulses of duration T as finite burns at the ends (80 % of the box along
+  //! each direction), the correction weighted 100:1 onto the burns.
+  bool build_two_impulse(const TranslationTask& t, double T) noexcept {
+    const Vec3 r0(t.x0[0], t.x0[1], t.x0[2]), v0(t.x0[3], t.x0[4], t.x0[5]);
+    const Vec3 rf(t.xf[0], t.xf[1], t.xf[2]), vf(t.xf[3], t.xf[4], t.xf[5]);
+    const cw::TwoImpulse ti = cw::two_impulse(dyn(), r0, v0, rf, vf, T);
+    if (ti.status != cw::TransferStatus::Ok) return false;
+    double tb[2] = {0.0, 0.0};
+    Vec3 ab[2] = {Vec3::Zero(), Vec3::Zero()};
+    const Vec3 dv[2] = {ti.dv1_mps, ti.dv2_mps};
+    for (int k = 0; k < 2; ++k) {
+      const double m = dv[k].norm();
+      if (!(m > 1e-12)) continue;
+      const Vec3 dir = dv[k] / m;
+      const double a = 0.8 * box_scale(t.R.transpose() * dir, thrust_box_N()) / mass_kg_;
+      if (!(a > 0.0) || !std::isfinite(a)) return false;
+      tb[k] = m / a;
+      ab[k] = a * dir;
+    }
+    if (!(tb[0] + tb[1] <= 0.9 * T)) return false;
+    transfer_.clear();
+    const double seg = seg_s();
+    if (!transfer_.add_piece(tb[0], seg, t.budget)) return false;
+    const int n1 = transfer_.segments();
+    if (!transfer_.add_piece(T - tb[0] - tb[1], seg, t.budget)) return false;
+    const int n2 = transfer_.segments();
+    if (!transfer_.add_piece(tb[1], seg, t.budget)) return false;
+    if (transfer_.segments() < 2) return false;
+    for (int k = 0; k < transfer_.segments(); ++k) {
+      const bool burn1 = k < n1, burn2 = k >= n2;
+      transfer_.accel_T_mps2(k) = burn1 ? ab[0] : (burn2 ? ab[1] : Vec3::Zero());
+      transfer_.weight(k).setConstant((burn1 || burn2) ? 1.0 : 0.01);
+    }
+    return finish_candidate(t);
+  }
+
+  //! Smallest feasible duration of build(T) in [t.T0, t.T_budget]: ×`grow` steps up from T0,
+  //! then bisection. Leaves the feasible candidate on transfer_.
+  template <class Build>
+  bool search_min_duration(const TranslationTask& t, double T_lo, double grow, const Build& build) noexcept {
+    double lo = 0.0, hi = -1.0;
+    double T = T_lo;
+    for (int it = 0; it < 400 && T <= t.T_budget; ++it) {
+      if (build(T)) {
+        hi = T;
+        break;
+      }
+      lo = T;
+      T *= it < 40 ? grow : 1.25;  // fine steps near the minimum time, coarse beyond
+    }
+    if (hi < 0.0) return false;
+    if (lo > 0.0) {
+      for (int it = 0; it < 8; ++it) {
         const double mid = 0.5 * (lo + hi);
-        const BangBangProfile q = bang_bang_profile(x_[kPos + i], x_[kVel + i],
-                                                    goal_.position_m[i], goal_.velocity_mps[i],
-                                                    mid, mid);
-        if (q.feasible && q.total() <= T) hi = mid;
+        if (build(mid)) hi = mid;
         else lo = mid;
       }
-      accel_[i] = hi;
     }
+    return build(hi);
   }
 
-  //! Current command of the per-axis time-optimal bang-bang toward the goal (target frame).
-  Eigen::Vector3d bang_bang_command(double horizon_s) const noexcept {
-    BangBangProfile prof[3];
-    axis_profiles(prof);
-    Eigen::Vector3d a = Eigen::Vector3d::Zero();
-    for (int i = 0; i < 3; ++i) {
-      const BangBangProfile& p = prof[i];
-      if (!p.feasible) continue;
-      // average acceleration over the next horizon_s (so a switch inside it is not overshot)
-      const double h1 = std::min(p.t1, horizon_s);
-      const double h2 = std::min(p.t2, std::max(0.0, horizon_s - h1));
-      a[i] = (p.a1 * h1 + p.a2 * h2) / horizon_s;
+  //! Min-fuel duration of the two-impulse transfer (Δv + w T), then its finite-burn build.
+  bool search_two_impulse(const TranslationTask& t) noexcept {
+    const Vec3 r0(t.x0[0], t.x0[1], t.x0[2]), v0(t.x0[3], t.x0[4], t.x0[5]);
+    const Vec3 rf(t.xf[0], t.xf[1], t.xf[2]), vf(t.xf[3], t.xf[4], t.xf[5]);
+    const double w = opt_.fuel_time_weight_mps2 > 0.0 ? opt_.fuel_time_weight_mps2 : 0.0;
+    const auto cost = [&](double T) noexcept {
+      const cw::TwoImpulse ti = cw::two_impulse(dyn(), r0, v0, rf, vf, T);
+      if (ti.status != cw::TransferStatus::Ok || !std::isfinite(ti.total_mps))
+        return std::numeric_limits<double>::infinity();
+      return ti.total_mps + w * T;
+    };
+    const double T_lo = std::fmax(t.T0, 1.0), T_hi = t.T_budget;
+    if (!(T_hi > T_lo)) return false;
+    constexpr int K = 32;
+    double Ts[K], Cs[K];
+    const double ratio = std::pow(T_hi / T_lo, 1.0 / (K - 1));
+    for (int k = 0; k < K; ++k) {
+      Ts[k] = k == K - 1 ? T_hi : T_lo * std::pow(ratio, k);
+      Cs[k] = cost(Ts[k]);
     }
-    return a;
-  }
-
-  //! Control with body thrust for a_T (or none) and body torque tau over the next h seconds;
-  //! the thrust is rotated at the mid-segment attitude predicted for that torque.
-  Control control_for(const Eigen::Vector3d& a_T, bool thrust, const Eigen::Vector3d& tau,
-                      double h) const noexcept {
-    Control c = Control::Zero();
-    c.segment<3>(kTorque) = tau;
-    if (thrust) {
-      const State mid = model_.step(x_, c, 0.5 * h);
-      c.segment<3>(kThrust) = thrust_for(a_T, mid.segment<4>(kQuat));
-    }
-    return c;
-  }
-
-  //! Torque giving angular acceleration alpha_B about the current rate (feeds forward w x Jw).
-  Eigen::Vector3d torque_for(const Eigen::Vector3d& alpha_B) const noexcept {
-    const Eigen::Vector3d w = omega();
-    return J_ * alpha_B + w.cross(J_ * w);
-  }
-
-  // ---- phases ---------------------------------------------------------------------------------
-  //! Phase 0: bring the body rate to zero along its own direction.
-  bool despin(bool thrust) noexcept {
-    for (int guard = 0; guard < 4; ++guard) {
-      const Eigen::Vector3d w = omega();
-      const double wn = w.norm();
-      if (wn < 1e-12) return true;
-      const Eigen::Vector3d e = w / wn;
-      const double alpha = box_scale(J_ * e, taumax_);  // |J e alpha| within the torque box
-      if (!(alpha > 0.0) || !std::isfinite(alpha)) return false;
-      double T = wn / alpha;
-      const int pieces = pieces_for(T);
-      if (pieces < 0) return false;
-      const double h = T / pieces;
-      for (int i = 0; i < pieces; ++i) {
-        const Eigen::Vector3d tau = torque_for(-alpha * e);
-        if (box_scale(tau, params_torque()) < 1.0) return false;
-        const Control c = control_for(bang_bang_command(h), thrust, tau, h);
-        if (!emit(c, h)) return false;
+    bool tried[K] = {};
+    for (int attempt = 0; attempt < 6; ++attempt) {
+      int j = -1;
+      for (int k = 0; k < K; ++k)
+        if (!tried[k] && std::isfinite(Cs[k]) && (j < 0 || Cs[k] < Cs[j])) j = k;
+      if (j < 0) return false;
+      tried[j] = true;
+      // golden section on [T_{j-1}, T_{j+1}]
+      double a = Ts[j > 0 ? j - 1 : 0], b = Ts[j < K - 1 ? j + 1 : K - 1];
+      const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+      double c = b - g * (b - a), d = a + g * (b - a);
+      double fc = cost(c), fd = cost(d);
+      for (int it = 0; it < 20; ++it) {
+        if (fc < fd) {
+          b = d, d = c, fd = fc;
+          c = b - g * (b - a), fc = cost(c);
+        } else {
+          a = c, c = d, fc = fd;
+          d = a + g * (b - a), fd = cost(d);
+        }
       }
+      const double T_best = fc < fd ? c : d;
+      const double T_pick = std::fmin(fc, fd) <= Cs[j] ? T_best : Ts[j];
+      if (build_two_impulse(t, T_pick)) return true;
+      if (T_pick != Ts[j] && build_two_impulse(t, Ts[j])) return true;
     }
-    return omega().norm() < 1e-9;
+    return false;
   }
 
-  //! Phase 1: thrust against the velocity, attitude held, until at rest.
-  bool brake() noexcept {
-    const Eigen::Vector3d v = vel();
-    const double vn = v.norm();
-    if (vn < 1e-12) return true;
-    const Eigen::Vector3d b = rotation_matrix(quat()).transpose() * (-v / vn);  // body direction
-    const double umag = box_scale(b, umax_);  // N along b
-    const double a = umag * inv_m_;
-    Control c = Control::Zero();
-    c.segment<3>(kThrust) = b * umag;
-    return emit(c, vn / a);
-  }
-
-  //! Phase 2: rest-to-rest rotation about the fixed body axis of q^-1 q_goal.
-  bool slew(bool thrust) noexcept {
-    const Quat dq = quat_multiply(quat_conjugate(quat()), goal_.attitude);
-    const Eigen::Vector3d phi = rotation_vector_rad(dq);  // body frame
-    const double theta = phi.norm();
-    if (theta < 1e-12) return true;
-    const Eigen::Vector3d e = phi / theta;
-    const double alpha = box_scale(J_ * e, taumax_);
-    if (!(alpha > 0.0) || !std::isfinite(alpha)) return false;
-    const double half = std::sqrt(theta / alpha);
-    const int pieces = pieces_for(half);
-    if (pieces < 0) return false;
-    const double h = half / pieces;
-    for (int sign : {1, -1}) {
-      for (int i = 0; i < pieces; ++i) {
-        const Eigen::Vector3d tau = torque_for(sign * alpha * e);
-        if (box_scale(tau, params_torque()) < 1.0) return false;
-        const Control c = control_for(bang_bang_command(h), thrust, tau, h);
-        if (!emit(c, h)) return false;
-      }
+  //! Phase 4: from the current state to x_pre_ with the attitude held.
+  bool translate() noexcept {
+    TranslationTask t;
+    for (int i = 0; i < 6; ++i) {
+      t.x0[i] = x_[i];
+      t.xf[i] = xpre_[i];
     }
-    return true;
-  }
-
-  //! Phase 3, min-time: per-axis bang-bang with the attitude held (reached goal attitude).
-  bool translate_min_time() noexcept {
-    double t1[3], t2[3], a1[3], a2[3];
-    double breaks[8];
-    int nb = 0;
-    synchronize();  // from the state the rotation phases really reached
-    BangBangProfile prof[3];
-    axis_profiles(prof);
-    for (int i = 0; i < 3; ++i) {
-      const BangBangProfile& p = prof[i];
-      if (!p.feasible) return false;
-      a1[i] = p.a1;
-      t1[i] = p.t1;
-      a2[i] = p.a2;
-      t2[i] = p.t2;
-      breaks[nb++] = p.t1;
-      breaks[nb++] = p.t1 + p.t2;
-    }
-    std::sort(breaks, breaks + nb);
+    double d[6];
+    for (int i = 0; i < 6; ++i) d[i] = t.xf[i] - t.x0[i];
+    if (!detail::ZohTransfer<Dynamics>::miss_exceeds(d, 1e-9, 1e-12)) return true;  // already there
     const Quat q = quat();
-    double t = 0.0;
-    for (int k = 0; k < nb; ++k) {
-      const double T = breaks[k] - t;
-      if (T <= 1e-12) continue;
-      const double mid = t + 0.5 * T;
-      Eigen::Vector3d a_T;
-      for (int i = 0; i < 3; ++i)
-        a_T[i] = mid < t1[i] ? a1[i] : (mid < t1[i] + t2[i] ? a2[i] : 0.0);
-      Control c = Control::Zero();
-      c.segment<3>(kThrust) = thrust_for(a_T, q);
-      if (!emit(c, T)) return false;
-      t = breaks[k];
+    t.R = rotation_matrix(q);
+    t.b = thrust_box_N() / mass_kg_;
+    t.budget = std::min(room() - reserve_, static_cast<int>(kMaxConnectSegments));
+    if (t.budget < 1) return fail(ConnectStatus::ExceedsCapacity);
+    t.T_budget = (t.budget - detail::ZohTransfer<Dynamics>::kMaxPieces) * seg_s();
+    double T0 = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      double p0 = 0.0, w0 = 0.0, pf = 0.0, wf = 0.0;
+      for (int j = 0; j < 3; ++j) {
+        p0 += t.R(j, i) * t.x0[j];
+        w0 += t.R(j, i) * t.x0[3 + j];
+        pf += t.R(j, i) * t.xf[j];
+        wf += t.R(j, i) * t.xf[3 + j];
+      }
+      T0 = std::fmax(T0, bang_bang_min_time(p0, w0, pf, wf, t.b[i], t.b[i]));
+    }
+    if (!std::isfinite(T0)) return fail(ConnectStatus::InvalidInput);
+    if (!(T0 <= t.T_budget)) return fail(ConnectStatus::ExceedsCapacity);
+    t.T0 = T0 > 1e-6 ? T0 : 1e-6;
+
+    const bool rotating = Dynamics::kRotatingFrame;
+    bool curved = false;
+    if (opt_.objective == Objective::MinTime) {
+      curved = !opt_.synchronize_axes || (opt_.alternate_profiles && (attempt_now_ & 1u));
+    }
+    bool ok = false;
+    const auto bang = [&](double T) noexcept { return build_bang_bang(t, T, curved); };
+    const auto energy = [&](double T) noexcept { return build_min_energy(t, T); };
+    const auto line = [&]() noexcept {
+      for (double m : {1.0, 0.75, 0.5, 0.25})
+        if (build_line(t, m)) return true;
+      return false;
+    };
+    switch (opt_.objective) {
+      case Objective::MinTime: break;
+      case Objective::MinDistance:
+        ok = line();
+        if (ok) report_.transfer = TransferKind::StraightLine;
+        break;
+      case Objective::MinFuel:
+        if (!rotating) {
+          ok = line();
+          if (ok) report_.transfer = TransferKind::StraightLine;
+        }
+        if (!ok) {
+          ok = search_two_impulse(t);
+          if (ok) report_.transfer = TransferKind::FiniteBurnTwoImpulse;
+        }
+        break;
+    }
+    if (!ok) {
+      ok = search_min_duration(t, t.T0, 1.04, bang);
+      if (ok) report_.transfer = curved ? TransferKind::CurvedBangBang : TransferKind::BodyAxisBangBang;
+    }
+    if (!ok) {
+      ok = search_min_duration(t, t.T0, 1.1, energy);
+      if (ok) report_.transfer = TransferKind::MinimumEnergy;
+    }
+    if (!ok) return fail(ConnectStatus::NoFeasibleTransfer);
+    report_.translation_s = transfer_.total_s();
+    return fly_transfer(t);
+  }
+
+  //! Fly the segments on transfer_ at the held attitude (thrust m Rᵀ a_k, torque holding ω at 0)
+  //! and, when the measured miss exceeds 1e-6 m or 1e-8 m/s (a non-linear policy, say), correct
+  //! once for it and fly again.
+  bool fly_transfer(const TranslationTask& t) noexcept {
+    const int n_start = n_;
+    const State x_start = x_;
+    const ConnectReport rep_start = report_;
+    const Quat q = quat();
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int k = 0; k < transfer_.segments(); ++k) {
+        const Vec3 u = t.R.transpose() * (transfer_.accel_T_mps2(k) * mass_kg_);
+        if (!emit_tracked(u, Vec3::Zero(), q, transfer_.segment_s(k))) return false;
+      }
+      double d[6];
+      for (int i = 0; i < 6; ++i) d[i] = t.xf[i] - x_[i];
+      if (!detail::ZohTransfer<Dynamics>::miss_exceeds(d, 1e-6, 1e-8) || pass == 1) return true;
+      if (!transfer_.correct_miss(d)) return true;
+      for (int k = 0; k < transfer_.segments(); ++k)
+        if (!fits(t, transfer_.accel_T_mps2(k))) return true;  // keep the first flight
+      n_ = n_start;
+      x_ = x_start;
+      report_ = rep_start;
     }
     return true;
   }
 
-  //! Phase 3, min-distance / min-fuel: straight line to the goal, from (near) rest.
-  bool translate_straight() noexcept {
-    if (!goal_.velocity_mps.isZero(0.0)) return translate_min_time();
-    const Eigen::Vector3d d = goal_.position_m - pos();
-    const double L = d.norm();
-    if (L < 1e-12) return true;
-    const Eigen::Vector3d dir = d / L;
-    const Eigen::Vector3d b = rotation_matrix(quat()).transpose() * dir;
-    const double umag = box_scale(b, umax_);
-    const double a = umag * inv_m_;
-    double t_acc = std::sqrt(L / a), t_coast = 0.0;
-    if (opt_.cruise_speed_mps > 0.0 && a * t_acc > opt_.cruise_speed_mps) {
-      t_acc = opt_.cruise_speed_mps / a;
-      t_coast = (L - a * t_acc * t_acc) / opt_.cruise_speed_mps;
+  // ---- the whole manoeuvre -------------------------------------------------------------------
+  ConnectStatus connect(const State& from, Control* u, double* dt_s, int capacity) noexcept {
+    if (u == nullptr || dt_s == nullptr || capacity < 1) return ConnectStatus::InvalidInput;
+    if (model_.params_error() != nullptr || goal_.validate() != nullptr)
+      return ConnectStatus::InvalidInput;
+    if (!from.allFinite()) return ConnectStatus::InvalidInput;
+    if (std::fabs(from.segment<4>(kQuat).norm() - 1.0) > model_.options().quat_norm_tolerance)
+      return ConnectStatus::InvalidInput;
+    if (!((from.segment<3>(kPos) - goal_.position_m).norm() <= opt_.max_distance_m))
+      return ConnectStatus::TooFar;
+    out_u_ = u;
+    out_dt_ = dt_s;
+    cap_ = capacity < kMaxConnectSegments ? capacity : kMaxConnectSegments;
+    x_ = from;
+    status_ = ConnectStatus::Connected;
+    const bool timed = opt_.objective == Objective::MinTime;
+    const bool head_start = timed && opt_.thrust_during_rotation;
+    attempt_now_ = attempt_++;
+
+    // Phase 0: the spin-up, designed from the goal.
+    const Vec3 wg = goal_.angular_velocity_radps;
+    const double S = wg.norm();
+    Vec3 e_s = Vec3::UnitX();
+    double alpha_s = 0.0, T_s = 0.0;
+    Quat q_pre = goal_.attitude;
+    reserve_ = 0;
+    if (S > 0.0) {
+      if (!(S < 0.999 * model_.options().max_angular_rate_radps)) return ConnectStatus::GoalRateUnreachable;
+      e_s = wg / S;
+      const Quat qs[1] = {goal_.attitude};
+      alpha_s = design_alpha(e_s, 0.0, [S](double) noexcept { return S; }, false, false, qs, 1);
+      if (!(alpha_s > 0.0)) return ConnectStatus::GoalRateUnreachable;
+      T_s = S / alpha_s;
+      const double theta_s = 0.5 * S * S / alpha_s;
+      q_pre = quat_multiply(goal_.attitude, quat_from_rotation_vector_rad(-theta_s * e_s));
+      reserve_ = pieces_for(T_s, rot_seg_s(), cap_);
+      if (reserve_ < 0) return ConnectStatus::ExceedsCapacity;
     }
-    Control c = Control::Zero();
-    c.segment<3>(kThrust) = b * umag;
-    if (!emit(c, t_acc)) return false;
-    if (!emit(Control::Zero(), t_coast)) return false;
-    c.segment<3>(kThrust) = -b * umag;
-    return emit(c, t_acc);
+    if (q_pre[0] < 0.0) q_pre = -q_pre;
+    // x_pre: the state that drifts onto the goal's (r, v) in T_s.
+    {
+      TranslationState xg;
+      xg << goal_.position_m, goal_.velocity_mps;
+      TranslationState xp = xg;
+      if (T_s > 0.0) {
+        if constexpr (std::is_same<Dynamics, FreeSpace>::value) {
+          xp.head<3>() = goal_.position_m - T_s * goal_.velocity_mps;
+        } else {
+          const TranslationMatrix phi = dyn().transition(T_s);
+          double A[6][6], b[6], y[6];
+          for (int i = 0; i < 6; ++i) {
+            b[i] = xg[i];
+            for (int j = 0; j < 6; ++j) A[i][j] = phi(i, j);
+          }
+          if (!detail::solve6(A, b, y)) return ConnectStatus::InvalidInput;
+          for (int i = 0; i < 6; ++i) xp[i] = y[i];
+        }
+      }
+      if (!xp.allFinite()) return ConnectStatus::InvalidInput;
+      for (int i = 0; i < 6; ++i) xpre_[i] = xp[i];
+    }
+
+    if (!despin(head_start)) return status_;
+    const bool brake_first = opt_.objective == Objective::MinDistance ||
+                             (opt_.objective == Objective::MinFuel && !Dynamics::kRotatingFrame);
+    if (brake_first && !brake()) return status_;
+    // The slew's attitude error (second order in the segment, for an anisotropic body or a
+    // rotating frame) is removed by up to two more, short, slews.
+    for (int k = 0; k < 3; ++k) {
+      if (k > 0 && !(attitude_angle_rad(quat(), q_pre) > 1e-9)) break;
+      if (!slew(q_pre, head_start)) return status_;
+    }
+    if (!translate()) return status_;
+    if (S > 0.0) {
+      const double sd[1] = {alpha_s}, du[1] = {T_s};
+      reserve_ = 0;
+      const double t0 = report_.duration_s;
+      if (!track_rotation(e_s, 0.0, sd, du, 1, false)) return status_;
+      report_.spin_up_s = report_.duration_s - t0;
+    }
+    if (n_ < 1) return ConnectStatus::AlreadyAtGoal;
+    if (opt_.verify_goal && !goal_.contains(x_)) return ConnectStatus::MissedGoal;
+    return ConnectStatus::Connected;
   }
 
-  Eigen::Vector3d params_torque() const noexcept { return model_.params().max_torque_Nm; }
-
-  SpacecraftModel<NoObstacles> model_;
+  Model model_;
   GoalRegion goal_;
   ConnectorOptions opt_;
-  Eigen::Vector3d umax_, taumax_;
-  Eigen::Vector3d accel_ = Eigen::Vector3d::Zero();  //!< per-axis bounds of the current profile
-  Eigen::Matrix3d J_;
-  double inv_m_ = 0.01;
-  // per-call scratch (the connector is used by one planner, one call at a time)
+  double mass_kg_ = 100.0;
+  Eigen::Matrix3d J_ = Eigen::Matrix3d::Identity();
+  ConnectReport report_{};
+  // Per-call scratch (one planner, one call at a time).
   Control* out_u_ = nullptr;
   double* out_dt_ = nullptr;
-  int cap_ = 0, n_ = 0;
-  bool sync_now_ = true;
-  std::uint32_t attempt_ = 0;
+  int cap_ = 0, n_ = 0, reserve_ = 0;
+  ConnectStatus status_ = ConnectStatus::Connected;
+  std::uint32_t attempt_ = 0, attempt_now_ = 0;
   State x_ = State::Zero();
+  double xpre_[6] = {};
+  detail::ZohTransfer<Dynamics> transfer_{};
 };
 
 }  // namespace sbmpo::spacecraft
