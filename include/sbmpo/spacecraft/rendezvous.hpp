@@ -72,7 +72,7 @@ class RendezvousPlanner {
   using ResultType = Result<State, Control>;
   template <class H, class C>
   using PlannerT = Planner<State, Control, Model, H, GoalRegion, C, RendezvousSampler,
-                           RendezvousConnector, GoalDistanceLevels>;
+                           RendezvousConnector<Dynamics>, GoalDistanceLevels>;
   using TimeHeuristic = DirectionalMinTimeHeuristic;
   using DistanceHeuristic = TimeRegularizedHeuristic<MinDistanceHeuristic>;
   using DistanceCost = TimeRegularizedCost<PathLengthCost>;
@@ -121,7 +121,7 @@ class RendezvousPlanner {
     co.max_distance_m = s.connect_max_distance_m;
     co.cruise_speed_mps = s.cruise_speed_mps;
     co.synchronize_axes = s.synchronize_axes;
-    RendezvousConnector conn(craft, goal, co, s.model);
+    RendezvousConnector<Dynamics> conn(craft, goal, co, s.model, dynamics);
     GoalDistanceLevels levels{goal.position_m, s.grid_coarsening_m, s.max_grid_level};
     Status st = Status::Ok;
     switch (s.objective) {
