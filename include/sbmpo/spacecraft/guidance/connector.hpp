@@ -266,12 +266,17 @@ class RendezvousConnector {
 
   // ---- limits and small helpers --------------------------------------------------------------
   const SpacecraftParams& params() const noexcept { return model_.params(); }
-  Vec3 thrust_box_N() const noexcept { return params().max_thrust_N * clamp01(opt_.authority); }
-  Vec3 torque_box_Nm() const noexcept { return params().max_torque_Nm * clamp01(opt_.authority); }
+  Vec3 thrust_box_N() const noexcept { return params().max_thrust_N * authority(); }
+  Vec3 torque_box_Nm() const noexcept { return params().max_torque_Nm * authority(); }
   Vec3 rotation_box_Nm() const noexcept {
-    return params().max_torque_Nm * std::fmin(clamp01(opt_.rotation_authority), clamp01(opt_.authority));
+    const double k = opt_.rotation_authority;
+    return params().max_torque_Nm * std::fmin(k > 0.0 && k <= 1.0 ? k : 0.9, authority());
   }
-  static double clamp01(double k) noexcept { return k > 0.0 && k <= 1.0 ? k : (k > 1.0 ? 1.0 : 0.999); }
+  //! The authority option in (0, 1]: above 1 it is 1, unusable (<= 0, NaN) it is the default.
+  double authority() const noexcept {
+    const double k = opt_.authority;
+    return k > 0.0 && k <= 1.0 ? k : (k > 1.0 ? 1.0 : 0.999);
+  }
   double seg_s() const noexcept { return opt_.segment_s > 0.0 && std::isfinite(opt_.segment_s) ? opt_.segment_s : 2.0; }
   double rot_seg_s() const noexcept {
     const double r = opt_.rotation_segment_s > 0.0 && std::isfinite(opt_.rotation_segment_s) ? opt_.rotation_segment_s : 2.0;
@@ -618,8 +623,9 @@ class RendezvousConnector {
     const double a = box_scale(t.R.transpose() * dir, thrust_box_N()) / mass_kg_ * margin;
     if (!(a > 0.0) || !std::isfinite(a)) return false;
     double cruise = opt_.cruise_speed_mps;
-    if (!(cruise > 0.0) && opt_.objective == Objective::MinFuel && opt_.fuel_time_weight_mps2 > 0.0)
-      cruise = std::sqrt(0.5 * opt_.fuel_time_weight_mps2 * L);
+    const double w = opt_.fuel_time_weight_mps2;
+    if (!(cruise > 0.0) && opt_.objective == Objective::MinFuel && w > 0.0 && std::isfinite(w))
+      cruise = std::sqrt(0.5 * w * L);
     if (cruise > 0.0) cruise = std::fmax(cruise, L / (0.9 * t.T_budget));  // fit the budget
     const detail::AxisProfile p = detail::line_profile(L, v0_l, vf_l, a, cruise);
     if (!p.ok) return false;
@@ -709,7 +715,8 @@ class RendezvousConnector {
   bool search_two_impulse(const TranslationTask& t) noexcept {
     const Vec3 r0(t.x0[0], t.x0[1], t.x0[2]), v0(t.x0[3], t.x0[4], t.x0[5]);
     const Vec3 rf(t.xf[0], t.xf[1], t.xf[2]), vf(t.xf[3], t.xf[4], t.xf[5]);
-    const double w = opt_.fuel_time_weight_mps2 > 0.0 ? opt_.fuel_time_weight_mps2 : 0.0;
+    const double w_opt = opt_.fuel_time_weight_mps2;
+    const double w = w_opt > 0.0 && std::isfinite(w_opt) ? w_opt : 0.0;
     const auto cost = [&](double T) noexcept {
       const cw::TwoImpulse ti = cw::two_impulse(dyn(), r0, v0, rf, vf, T);
       if (ti.status != cw::TransferStatus::Ok || !std::isfinite(ti.total_mps))
@@ -769,7 +776,7 @@ class RendezvousConnector {
     t.b = thrust_box_N() / mass_kg_;
     t.budget = std::min(room() - reserve_, static_cast<int>(kMaxConnectSegments));
     if (t.budget < 1) return fail(ConnectStatus::ExceedsCapacity);
-    t.T_budget = (t.budget - detail::ZohTransfer<Dynamics>::kMaxPieces) * seg_s();
+    t.T_budget = t.budget * seg_s();  // an upper bound: add_piece() enforces the exact count
     double T0 = 0.0;
     for (int i = 0; i < 3; ++i) {
       double p0 = 0.0, w0 = 0.0, pf = 0.0, wf = 0.0;
