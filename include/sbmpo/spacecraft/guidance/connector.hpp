@@ -67,7 +67,8 @@
 //!     the held attitude (times a margin 1, 0.75, 0.5, 0.25 tried in turn when a natural
 //!     acceleration must be fought). Only when the goal velocity lies along the line;
 //!   - finite-burn two-impulse (min-fuel in a rotating frame, or off the line): the two
-//!     impulses of cw::two_impulse for duration T as two burns at 80 % of the box along their
+//!     impulses of the transfer of duration T through transition() (cw::two_impulse, solved
+//!     here in fixed-order scalar code) as two burns at 80 % of the box along their
 //!     directions, at the ends, with the correction weighted 100:1 onto the burns. T minimises
 //!     Δv + fuel_time_weight·T over a 32-point scan (geometric, from the minimum time to the
 //!     segment budget) refined by golden section;
@@ -282,6 +283,11 @@ class RendezvousConnector {
     const double r = opt_.rotation_segment_s > 0.0 && std::isfinite(opt_.rotation_segment_s) ? opt_.rotation_segment_s : 2.0;
     return std::fmin(r, seg_s());
   }
+  //! M v and Mᵀ v for 3x3 M, summed in a fixed order: Eigen's Matrix3d * Vector3d product does
+  //! not give the same bits with SSE2 and with AVX-512 (sbmpo/config.hpp: a plan must not
+  //! change with -march=native), so every 3x3 product here goes through these.
+  static Vec3 mul(const Eigen::Matrix3d& M, const Vec3& v) noexcept { return detail::mat3_vec(M, v); }
+  static Vec3 mul_t(const Eigen::Matrix3d& M, const Vec3& v) noexcept { return detail::mat3t_vec(M, v); }
   //! Largest s >= 0 with |s b_i| <= lim_i for all i (inf for b = 0).
   static double box_scale(const Vec3& b, const Vec3& lim) noexcept {
     double s = std::numeric_limits<double>::infinity();
@@ -325,11 +331,11 @@ class RendezvousConnector {
     if constexpr (!Dynamics::kRotatingFrame) {
       (void)q;
       (void)r;
-      return J_ * wdot + w.cross(J_ * w);
+      return mul(J_, wdot) + w.cross(mul(J_, w));
     } else {
-      const Vec3 cB = rotation_matrix(q).transpose() * dyn().frame_rate_T_radps();
+      const Vec3 cB = mul_t(rotation_matrix(q), dyn().frame_rate_T_radps());
       const Vec3 wI = w + cB;
-      return J_ * (wdot - w.cross(cB)) + wI.cross(J_ * wI) - dyn().natural_torque_Nm(r, q, J_);
+      return mul(J_, wdot - w.cross(cB)) + wI.cross(mul(J_, wI)) - dyn().natural_torque_Nm(r, q, J_);
     }
   }
 
@@ -369,7 +375,7 @@ class RendezvousConnector {
       if (!model_.propagate(x_, c, h, next)) return fail(ConnectStatus::ModelRejected);
       const Vec3 err = w_target - next.segment<3>(kOmega);
       if (!(err.norm() > tol)) break;
-      tau += J_ * err / h;
+      tau += mul(J_, err) / h;
     }
     return append(c, h, next);
   }
@@ -384,7 +390,7 @@ class RendezvousConnector {
 
   //! Body thrust (N) for the target-frame acceleration a_T at attitude q, scaled into the box.
   Vec3 thrust_for(const Vec3& a_T, const Quat& q) const noexcept {
-    return into_box(Vec3(rotation_matrix(q).transpose() * (a_T * mass_kg_)), thrust_box_N());
+    return into_box(mul_t(rotation_matrix(q), a_T * mass_kg_), thrust_box_N());
   }
 
   //! Min-time head start during rotations: the per-axis bang-bang acceleration toward x_pre
@@ -430,7 +436,7 @@ class RendezvousConnector {
   template <class Peak>
   double design_alpha(const Vec3& e, double s_start, const Peak& peak, bool both_signs,
                       bool decelerate, const Quat* qs, int nq) const noexcept {
-    double alpha = box_scale(J_ * e, rotation_box_Nm());
+    double alpha = box_scale(mul(J_, e), rotation_box_Nm());
     if (!(alpha > 0.0) || !std::isfinite(alpha)) return 0.0;
     for (int it = 0; it < 80; ++it) {
       const double sd[2] = {decelerate ? -alpha : alpha, decelerate ? alpha : -alpha};
@@ -514,7 +520,7 @@ class RendezvousConnector {
     const double vn = v.norm();
     if (!(vn > 1e-12)) return true;
     const Quat q = quat();
-    const double a = box_scale(rotation_matrix(q).transpose() * (-v / vn), thrust_box_N()) / mass_kg_;
+    const double a = box_scale(mul_t(rotation_matrix(q), -v / vn), thrust_box_N()) / mass_kg_;
     if (!(a > 0.0) || !std::isfinite(a)) return fail(ConnectStatus::NoFeasibleTransfer);
     const double T = vn / a;
     const int pieces = pieces_for(T, seg_s(), room() - reserve_);
@@ -539,7 +545,7 @@ class RendezvousConnector {
 
   //! Body thrust of target-frame acceleration a within the box (tolerance 1e-9 relative)?
   bool fits(const TranslationTask& t, const Vec3& a) const noexcept {
-    const Vec3 u = t.R.transpose() * (a * mass_kg_);
+    const Vec3 u = mul_t(t.R, a * mass_kg_);
     const Vec3 box = thrust_box_N();
     for (int i = 0; i < 3; ++i)
       if (!(std::fabs(u[i]) <= box[i] * (1.0 + 1e-9))) return false;
@@ -603,7 +609,7 @@ class RendezvousConnector {
         aB[i] = prof[i].accel_at(tm);
         prof[i].state_at(p0[i], w0[i], tm, pB[i], vB[i]);
       }
-      transfer_.accel_T_mps2(k) = t.R * aB - natural_accel(t.R * pB, t.R * vB);
+      transfer_.accel_T_mps2(k) = mul(t.R, aB) - natural_accel(mul(t.R, pB), mul(t.R, vB));
     }
     return finish_candidate(t);
   }
@@ -620,7 +626,7 @@ class RendezvousConnector {
     const double vf_l = vf.dot(dir), v0_l = v0.dot(dir);
     if ((vf - vf_l * dir).norm() > 1e-9 * (1.0 + vf.norm())) return false;  // goal velocity off the line
     if ((v0 - v0_l * dir).norm() > 1e-4) return false;                       // not (nearly) at rest
-    const double a = box_scale(t.R.transpose() * dir, thrust_box_N()) / mass_kg_ * margin;
+    const double a = box_scale(mul_t(t.R, dir), thrust_box_N()) / mass_kg_ * margin;
     if (!(a > 0.0) || !std::isfinite(a)) return false;
     double cruise = opt_.cruise_speed_mps;
     const double w = opt_.fuel_time_weight_mps2;
@@ -653,18 +659,16 @@ class RendezvousConnector {
   //! Nominal: the two impulses of duration T as finite burns at the ends (80 % of the box along
   //! each direction), the correction weighted 100:1 onto the burns.
   bool build_two_impulse(const TranslationTask& t, double T) noexcept {
-    const Vec3 r0(t.x0[0], t.x0[1], t.x0[2]), v0(t.x0[3], t.x0[4], t.x0[5]);
-    const Vec3 rf(t.xf[0], t.xf[1], t.xf[2]), vf(t.xf[3], t.xf[4], t.xf[5]);
-    const cw::TwoImpulse ti = cw::two_impulse(dyn(), r0, v0, rf, vf, T);
-    if (ti.status != cw::TransferStatus::Ok) return false;
+    detail::Impulses ti;
+    if (!detail::two_impulse(dyn(), t.x0, t.xf, T, ti)) return false;
     double tb[2] = {0.0, 0.0};
     Vec3 ab[2] = {Vec3::Zero(), Vec3::Zero()};
-    const Vec3 dv[2] = {ti.dv1_mps, ti.dv2_mps};
+    const Vec3 dv[2] = {Vec3(ti.dv1[0], ti.dv1[1], ti.dv1[2]), Vec3(ti.dv2[0], ti.dv2[1], ti.dv2[2])};
     for (int k = 0; k < 2; ++k) {
       const double m = dv[k].norm();
       if (!(m > 1e-12)) continue;
       const Vec3 dir = dv[k] / m;
-      const double a = 0.8 * box_scale(t.R.transpose() * dir, thrust_box_N()) / mass_kg_;
+      const double a = 0.8 * box_scale(mul_t(t.R, dir), thrust_box_N()) / mass_kg_;
       if (!(a > 0.0) || !std::isfinite(a)) return false;
       tb[k] = m / a;
       ab[k] = a * dir;
@@ -713,14 +717,11 @@ class RendezvousConnector {
 
   //! Min-fuel duration of the two-impulse transfer (Δv + w T), then its finite-burn build.
   bool search_two_impulse(const TranslationTask& t) noexcept {
-    const Vec3 r0(t.x0[0], t.x0[1], t.x0[2]), v0(t.x0[3], t.x0[4], t.x0[5]);
-    const Vec3 rf(t.xf[0], t.xf[1], t.xf[2]), vf(t.xf[3], t.xf[4], t.xf[5]);
     const double w_opt = opt_.fuel_time_weight_mps2;
     const double w = w_opt > 0.0 && std::isfinite(w_opt) ? w_opt : 0.0;
     const auto cost = [&](double T) noexcept {
-      const cw::TwoImpulse ti = cw::two_impulse(dyn(), r0, v0, rf, vf, T);
-      if (ti.status != cw::TransferStatus::Ok || !std::isfinite(ti.total_mps))
-        return std::numeric_limits<double>::infinity();
+      detail::Impulses ti;
+      if (!detail::two_impulse(dyn(), t.x0, t.xf, T, ti)) return std::numeric_limits<double>::infinity();
       return ti.total_mps + w * T;
     };
     const double T_lo = std::fmax(t.T0, 1.0), T_hi = t.T_budget;
@@ -845,7 +846,7 @@ class RendezvousConnector {
     const Quat q = quat();
     for (int pass = 0; pass < 2; ++pass) {
       for (int k = 0; k < transfer_.segments(); ++k) {
-        const Vec3 u = t.R.transpose() * (transfer_.accel_T_mps2(k) * mass_kg_);
+        const Vec3 u = mul_t(t.R, transfer_.accel_T_mps2(k) * mass_kg_);
         if (!emit_tracked(u, Vec3::Zero(), q, transfer_.segment_s(k))) return false;
       }
       double d[6];

@@ -71,6 +71,97 @@ inline bool solve_spd6(const double W[6][6], const double b[6], double y[6], dou
   return true;
 }
 
+//! M v for a 3x3 M, each row summed left to right ((m0 v0 + m1 v1) + m2 v2).
+inline Eigen::Vector3d mat3_vec(const Eigen::Matrix3d& M, const Eigen::Vector3d& v) noexcept {
+  Eigen::Vector3d o;
+  for (int i = 0; i < 3; ++i) o[i] = M(i, 0) * v[0] + M(i, 1) * v[1] + M(i, 2) * v[2];
+  return o;
+}
+//! Mᵀ v for a 3x3 M, in the same fixed order.
+inline Eigen::Vector3d mat3t_vec(const Eigen::Matrix3d& M, const Eigen::Vector3d& v) noexcept {
+  Eigen::Vector3d o;
+  for (int i = 0; i < 3; ++i) o[i] = M(0, i) * v[0] + M(1, i) * v[1] + M(2, i) * v[2];
+  return o;
+}
+
+//! Solve the 3x3 system A x = b by Gaussian elimination with partial pivoting. False when the
+//! smallest pivot is below rcond_tol times the largest entry of A (singular to working
+//! precision) or the result is not finite.
+inline bool solve3(const double A_in[3][3], const double b_in[3], double x[3], double rcond_tol) noexcept {
+  double A[3][3], b[3], amax = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    b[i] = b_in[i];
+    for (int j = 0; j < 3; ++j) {
+      A[i][j] = A_in[i][j];
+      amax = std::fmax(amax, std::fabs(A[i][j]));
+    }
+  }
+  if (!(amax > 0.0) || !std::isfinite(amax)) return false;
+  for (int c = 0; c < 3; ++c) {
+    int p = c;
+    for (int i = c + 1; i < 3; ++i)
+      if (std::fabs(A[i][c]) > std::fabs(A[p][c])) p = i;
+    if (!(std::fabs(A[p][c]) > rcond_tol * amax)) return false;
+    if (p != c) {
+      for (int j = 0; j < 3; ++j) {
+        const double t = A[c][j];
+        A[c][j] = A[p][j];
+        A[p][j] = t;
+      }
+      const double t = b[c];
+      b[c] = b[p];
+      b[p] = t;
+    }
+    for (int i = c + 1; i < 3; ++i) {
+      const double f = A[i][c] / A[c][c];
+      for (int j = c; j < 3; ++j) A[i][j] -= f * A[c][j];
+      b[i] -= f * b[c];
+    }
+  }
+  for (int i = 2; i >= 0; --i) {
+    double v = b[i];
+    for (int j = i + 1; j < 3; ++j) v -= A[i][j] * x[j];
+    x[i] = v / A[i][i];
+    if (!std::isfinite(x[i])) return false;
+  }
+  return true;
+}
+
+//! The two impulses of a transfer of duration T (the same transfer as cw::two_impulse, solved
+//! with the fixed-order scalar code above).
+struct Impulses {
+  double dv1[3] = {0.0, 0.0, 0.0};  //!< at t = 0, m/s, target frame
+  double dv2[3] = {0.0, 0.0, 0.0};  //!< at t = T
+  double total_mps = 0.0;           //!< |dv1| + |dv2|
+};
+
+//! From x0 = [r0; v0] to xf = [rf; vf] in T seconds under the policy's transition():
+//! v0⁺ = Φ_rv⁻¹ (rf − Φ_rr r0), dv1 = v0⁺ − v0, dv2 = vf − (Φ_vr r0 + Φ_vv v0⁺). False where
+//! Φ_rv(T) is singular (HCW: n T = 2kπ and its in-plane and out-of-plane companions).
+template <class Dynamics>
+bool two_impulse(const Dynamics& d, const double x0[6], const double xf[6], double T_s,
+                 Impulses& out) noexcept {
+  if (!(T_s > 0.0) || !std::isfinite(T_s)) return false;
+  const TranslationMatrix phi = d.transition(T_s);
+  double A[3][3], b[3], v[3];
+  for (int i = 0; i < 3; ++i) {
+    b[i] = xf[i] - (phi(i, 0) * x0[0] + phi(i, 1) * x0[1] + phi(i, 2) * x0[2]);
+    for (int j = 0; j < 3; ++j) A[i][j] = phi(i, 3 + j);
+  }
+  if (!solve3(A, b, v, 1e-9)) return false;
+  double n1 = 0.0, n2 = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    out.dv1[i] = v[i] - x0[3 + i];
+    const double vT = phi(3 + i, 0) * x0[0] + phi(3 + i, 1) * x0[1] + phi(3 + i, 2) * x0[2] +
+                      phi(3 + i, 3) * v[0] + phi(3 + i, 4) * v[1] + phi(3 + i, 5) * v[2];
+    out.dv2[i] = xf[3 + i] - vT;
+    n1 += out.dv1[i] * out.dv1[i];
+    n2 += out.dv2[i] * out.dv2[i];
+  }
+  out.total_mps = std::sqrt(n1) + std::sqrt(n2);
+  return std::isfinite(out.total_mps);
+}
+
 //! Solve the general 6x6 system A x = b by Gaussian elimination with partial pivoting (scalar
 //! loops, fixed order); false when a pivot is zero or the result is not finite.
 inline bool solve6(const double A_in[6][6], const double b_in[6], double x[6]) noexcept {
