@@ -43,6 +43,10 @@ target_link_libraries(sbmpo INTERFACE Eigen3::Eigen)
 # The floating-point contract is part of what a plan means (sbmpo/config.hpp): no FMA
 # contraction, so a plan is the same at -O0..-O3, with -march=native, and on g++ and clang++.
 target_compile_options(sbmpo INTERFACE $<$<OR:$<CXX_COMPILER_ID:GNU>,$<CXX_COMPILER_ID:Clang>>:-ffp-contract=off>)
+# GCC's SLP vectoriser fuses a multiply with an alternating add/subtract into FMADDSUB even with
+# -ffp-contract=off (GCC 12.2: quat_multiply in attitude.hpp becomes vfmaddsub132pd under
+# -march=native, so attitudes differ in the last bit and plans with them); clang does not.
+target_compile_options(sbmpo INTERFACE $<$<CXX_COMPILER_ID:GNU>:-fno-tree-slp-vectorize>)
 
 # ---- FCL obstacles: a separate INTERFACE target so the core stays Eigen-only ------------------
 if(SBMPO_BUILD_FCL)
