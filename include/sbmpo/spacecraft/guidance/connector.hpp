@@ -100,9 +100,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include <Eigen/Core>
-#include <Eigen/LU>
 
 #include "sbmpo/models/bang_bang.hpp"
 #include "sbmpo/params.hpp"
@@ -305,9 +305,9 @@ class RendezvousConnector {
   //! than `room` pieces (the float-to-int conversion is checked before it is made).
   static int pieces_for(double T, double seg, int room) noexcept {
     if (!(T >= 0.0) || !std::isfinite(T)) return -1;
-    const double n = std::ceil(T / seg - 1e-9);
+    const double n = std::fmax(1.0, std::ceil(T / seg - 1e-9));
     if (!(n <= static_cast<double>(room))) return -1;
-    return n < 1.0 ? 1 : static_cast<int>(n);
+    return static_cast<int>(n);
   }
   int room() const noexcept { return cap_ - n_; }
 
