@@ -62,8 +62,10 @@ add_test(NAME verify_unit
                  -t ${PROJECT_SOURCE_DIR}/scripts/verify)
 set_tests_properties(verify_unit PROPERTIES LABELS unit TIMEOUT 300)
 
-# Every public header compiles alone (a build-time check).
-add_subdirectory(headers)
+# Every public header compiles alone (a build-time check; the sanitizer build leaves it out).
+if(NOT SBMPO_SANITIZE)
+  add_subdirectory(headers)
+endif()
 
 # Plan hashes for the floating-point contract check in CI (built with and without -march=native).
 add_executable(plan_hashes fp/plan_hashes.cpp)

@@ -29,12 +29,12 @@ enum class SamplerKind {
 struct RendezvousSettings {
   Objective objective = Objective::MinTime;
   double step_s = 5.0;               //!< each sampled edge holds one control this long, s
-  int samples_per_expansion = 24;    //!< controls sampled per expanded vertex
+  int samples_per_expansion = 12;    //!< controls sampled per expanded vertex (guided ones included)
   SamplerKind sampler = SamplerKind::CornersUniform;
-  int corner_samples = 8;            //!< CornersUniform: how many of the samples are corners
+  int corner_samples = 4;            //!< CornersUniform: how many of the samples are corners
   //! Goal-directed samples per expansion: the heuristic's own optimal control (guidance/
-  //! samplers.hpp). 0 samples as the paper does.
-  int guided_samples = 0;
+  //! samplers.hpp), taken out of samples_per_expansion. 0 samples as the paper does.
+  int guided_samples = 10;
   //! Goal-directed samples beyond the second aim beside the goal, offset across the line by
   //! this fraction of the distance (detours; guidance/samplers.hpp).
   double aim_offset = 0.3;
@@ -56,10 +56,10 @@ struct RendezvousSettings {
   int max_nodes = 300000;
   //! Wall clock for the whole plan, s (0 = none). The default keeps every plan bounded.
   double time_budget_s = 10.0;
-  double heuristic_weight = 1.0;     //!< f = g + w h for the first solution (w > 1: weighted A*)
+  double heuristic_weight = 2.0;     //!< f = g + w h for the first solution (w > 1: weighted A*)
   double final_weight = 1.0;         //!< anytime: the weight falls toward this after each improvement
   //! Anytime: expansions spent improving after the first solution (0: return the first).
-  int improve_iterations = 0;
+  int improve_iterations = 10000;
   //! Anytime: improve until time_budget_s instead (results then depend on the machine's speed).
   bool improve_until_time_budget = false;
   //! Anytime: restart the search after each improvement (restarting weighted A*) instead of
