@@ -19,6 +19,8 @@ function(sbmpo_bench_exe name)
   add_executable(${name} ${A_SOURCES})
   target_link_libraries(${name} PRIVATE sbmpo::sbmpo ${A_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE SBMPO_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+                                             SBMPO_BENCH_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   sbmpo_set_warnings(${name})
 endfunction()
 
@@ -51,7 +53,6 @@ endif()
 # ---- scaling sweep (no OMPL needed) ------------------------------------------------------------
 if(SBMPO_HAVE_RENDEZVOUS)
   sbmpo_bench_exe(scaling SOURCES scaling.cpp bench_report.cpp LIBS sbmpo::fcl)
-  target_compile_definitions(scaling PRIVATE SBMPO_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_test(NAME bench_scaling_quick
            COMMAND scaling --quick --no-results --outdir ${CMAKE_CURRENT_BINARY_DIR}/scaling-quick)
   set_tests_properties(bench_scaling_quick PROPERTIES LABELS bench TIMEOUT 120)
@@ -60,7 +61,6 @@ endif()
 # ---- the spacecraft issue's targets, measured in one run (no OMPL needed) ----------------------
 if(SBMPO_HAVE_RENDEZVOUS)
   sbmpo_bench_exe(targets SOURCES targets.cpp bench_report.cpp LIBS sbmpo::fcl)
-  target_compile_definitions(targets PRIVATE SBMPO_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_test(NAME bench_targets_quick COMMAND targets --repeats 1 --layouts 3 --no-results)
   set_tests_properties(bench_targets_quick PROPERTIES LABELS bench TIMEOUT 180)
 endif()
@@ -86,7 +86,6 @@ if(ompl_FOUND OR OMPL_FOUND)
   sbmpo_bench_exe(compare SOURCES compare.cpp bench_report.cpp LIBS ${SBMPO_OMPL_LIBS})
   # OMPL's headers are third-party: include them as system headers so -Wshadow stays ours.
   target_include_directories(compare SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-  target_compile_definitions(compare PRIVATE SBMPO_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   if(SBMPO_HAVE_RENDEZVOUS)
     target_link_libraries(compare PRIVATE sbmpo::fcl)
     target_compile_definitions(compare PRIVATE SBMPO_BENCH_RENDEZVOUS=1)

@@ -166,4 +166,21 @@ bool make_dirs(const std::string& path) {
   return std::filesystem::is_directory(path, ec);
 }
 
+bool publish_section(const std::string& key, const std::string& body, bool update_source) {
+  const std::string dir = std::string(SBMPO_BENCH_BINARY_DIR) + "/results";
+  if (!make_dirs(dir)) return false;
+  const std::string path = dir + "/" + key + ".md";
+  {
+    std::ofstream out(path, std::ios::trunc);
+    out << body;
+    if (!out) return false;
+  }
+  std::printf("results written to %s\n", path.c_str());
+  if (!update_source) return true;
+  const std::string results = std::string(SBMPO_BENCH_SOURCE_DIR) + "/RESULTS.md";
+  if (!replace_markdown_section(results, key, body)) return false;
+  std::printf("section '%s' of %s updated\n", key.c_str(), results.c_str());
+  return true;
+}
+
 }  // namespace bench

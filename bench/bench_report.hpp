@@ -32,6 +32,11 @@ std::string now_iso();
 bool replace_markdown_section(const std::string& path, const std::string& key,
                               const std::string& body);
 
+//! Where a benchmark's results go: always `SBMPO_BENCH_BINARY_DIR/results/KEY.md` (the build
+//! folder; running a benchmark never edits the source tree), and with `update_source`
+//! (`--update-results`) also the KEY section of bench/RESULTS.md. Returns false on I/O error.
+bool publish_section(const std::string& key, const std::string& body, bool update_source);
+
 //! One planner's runs in an OMPL benchmark log.
 struct LogPlanner {
   std::string name;                                          //!< e.g. "sbmpo", "control_SST"

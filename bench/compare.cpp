@@ -620,10 +620,10 @@ std::string val(double v, const char* f = "%.2f") { return std::isnan(v) ? "-" :
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false, write_results = true;
+  bool quick = false, write_results = true, update_results = false;
   int seeds = -1;
   double budget_s = -1.0;
-  std::string logdir = std::string(SBMPO_BENCH_SOURCE_DIR) + "/logs";
+  std::string logdir = std::string(SBMPO_BENCH_BINARY_DIR) + "/logs";
   std::string cmdline = "bench/compare";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -638,11 +638,12 @@ int main(int argc, char** argv) {
     };
     if (a == "--quick") quick = true;
     else if (a == "--no-results") write_results = false;
+    else if (a == "--update-results") update_results = true;
     else if (a == "--seeds") seeds = std::atoi(next().c_str());
     else if (a == "--budget") budget_s = std::atof(next().c_str());
     else if (a == "--logdir") logdir = next();
     else {
-      std::fprintf(stderr, "usage: compare [--quick] [--seeds N] [--budget S] [--logdir DIR] [--no-results]\n");
+      std::fprintf(stderr, "usage: compare [--quick] [--seeds N] [--budget S] [--logdir DIR] [--no-results] [--update-results]\n");
       return 2;
     }
   }
@@ -823,7 +824,6 @@ int main(int argc, char** argv) {
 
   std::printf("\nOMPL logs written to %s\n", logdir.c_str());
   if (write_results)
-    bench::replace_markdown_section(std::string(SBMPO_BENCH_SOURCE_DIR) + "/RESULTS.md",
-                                    quick ? "compare-quick" : "compare", md);
+    if (!bench::publish_section(quick ? "compare-quick" : "compare", md, update_results)) return 1;
   return 0;
 }

@@ -2,7 +2,7 @@
 // (0, 7, 25, 100 spheres in the corridor), the distance to the goal (50, 150, 500 m) and the
 // number of samples per expansion. Planner and goal: those of scenario (b) (rendezvous_problem.hpp).
 //
-//   scaling [--quick] [--seeds N] [--budget S] [--outdir DIR] [--no-results] [--no-plot]
+//   scaling [--quick] [--seeds N] [--budget S] [--outdir DIR] [--no-results] [--update-results] [--no-plot]
 //
 // Writes DIR/scaling.csv and DIR/scaling.md (default DIR: bench/results), a PNG through
 // bench/plot_scaling.py (Debian's python3-matplotlib), and replaces the "scaling" section of
@@ -52,16 +52,17 @@ bench::Rendezvous with_corridor(int spheres, double distance_m) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false, write_results = true, plot = true;
+  bool quick = false, write_results = true, update_results = false, plot = true;
   int seeds = 3;
   double budget_s = 20.0;
-  std::string outdir = std::string(SBMPO_BENCH_SOURCE_DIR) + "/results";
+  std::string outdir = std::string(SBMPO_BENCH_BINARY_DIR) + "/results";
   std::string cmdline = "bench/scaling";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     cmdline += " " + a;
     if (a == "--quick") quick = true;
     else if (a == "--no-results") write_results = false;
+    else if (a == "--update-results") update_results = true;
     else if (a == "--no-plot") plot = false;
     else if (a == "--seeds" && i + 1 < argc) seeds = std::atoi(argv[++i]), cmdline += std::string(" ") + argv[i];
     else if (a == "--budget" && i + 1 < argc) budget_s = std::atof(argv[++i]), cmdline += std::string(" ") + argv[i];
@@ -174,8 +175,7 @@ int main(int argc, char** argv) {
         "machine: medians of this run only.\n\n",
         seeds, budget_s, paper_distance);
     body += md + "\n" + png_note + "CSV: `" + csv_path + "`.\n";
-    bench::replace_markdown_section(std::string(SBMPO_BENCH_SOURCE_DIR) + "/RESULTS.md",
-                                    quick ? "scaling-quick" : "scaling", body);
+    if (!bench::publish_section(quick ? "scaling-quick" : "scaling", body, update_results)) return 1;
   }
   return 0;
 }

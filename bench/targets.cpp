@@ -2,7 +2,7 @@
 // (scenarios (a) and (b) of the paper's section IV) and writes the table into bench/RESULTS.md
 // between the "targets" markers.
 //
-//   targets [--repeats N] [--layouts N] [--no-results]
+//   targets [--repeats N] [--layouts N] [--no-results] [--update-results]
 //
 // Every plan is timed by Result::planning_time_s after one warm-up plan on the same configured
 // planner (its pools touched), single thread, the library's default settings unless a row says
@@ -27,6 +27,7 @@ struct Args {
   int repeats = 5;
   int layouts = 20;
   bool results = true;
+  bool update_results = false;  //!< --update-results: also bench/RESULTS.md
 };
 
 //! The final state of `r` replayed from its start with `substeps` RK4 sub-steps per row, through
@@ -109,8 +110,9 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) a.repeats = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--layouts") && i + 1 < argc) a.layouts = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--no-results")) a.results = false;
+    else if (!std::strcmp(argv[i], "--update-results")) a.update_results = true;
     else {
-      std::fprintf(stderr, "usage: targets [--repeats N] [--layouts N] [--no-results]\n");
+      std::fprintf(stderr, "usage: targets [--repeats N] [--layouts N] [--no-results] [--update-results]\n");
       return 2;
     }
   }
@@ -229,7 +231,7 @@ int main(int argc, char** argv) {
 
   std::fputs(md.c_str(), stdout);
   if (a.results &&
-      !bench::replace_markdown_section(std::string(SBMPO_BENCH_SOURCE_DIR) + "/RESULTS.md", "targets", md)) {
+      !bench::publish_section("targets", md, a.update_results)) {
     std::fprintf(stderr, "targets: cannot write RESULTS.md\n");
     return 1;
   }
