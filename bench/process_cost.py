@@ -46,16 +46,24 @@ def run(cmd, cwd=None):
 def plan_once(exe, scenario, tmp, extra=()):
     csv = os.path.join(tmp, "out.csv")
     js = os.path.join(tmp, "out.json")
+    if os.path.exists(js):
+        os.remove(js)  # never read a summary left by an earlier run
     wall, rss, rc, _ = run([exe, scenario, "--out", csv, "--summary", js, "--quiet", *extra])
+    if rc not in (0, 1):
+        sys.exit(f"process_cost: {scenario}: sbmpo-plan exited with {rc}")
     with open(js, encoding="utf-8") as f:
         summary = json.load(f)
     return wall, rss, rc, summary
 
 
 def scenario_with(tmp, base, name, planner_lines):
-    """A copy of `base` with extra `planner:` keys (appended under its planner block)."""
+    """A copy of `base` with extra `planner:` keys (put first in its planner block; a key the
+    block already sets is replaced, not repeated)."""
     with open(base, encoding="utf-8") as f:
         text = f.read()
+    for line in planner_lines:
+        key = line.split(":")[0].strip()
+        text = "\n".join(l for l in text.split("\n") if not l.startswith("  " + key + ":"))
     if "\nplanner:" not in text:
         text += "\nplanner:\n"
     for line in planner_lines:
