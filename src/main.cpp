@@ -289,6 +289,14 @@ PlanRun plan_scenario(Planner& planner, io::LoadedScenario& s, Clock::time_point
   sum.seed = s.problem.planner.seed;
   sum.waypoints = r.states.size();
   sum.metrics = planner.metrics(r);
+  sum.first_solution_time_s = r.first_solution_time_s;
+  sum.improvements = r.improvements;
+  sum.optimality_proven = r.optimality_proven;
+  sum.cost_lower_bound = r.cost_lower_bound;
+  sum.analytic_connection = s.problem.planner.analytic_connection;
+  sum.connect_attempts = r.connect_attempts;
+  sum.connected_segments = r.connected_segments;
+  sum.goal_check_on_generation = s.problem.planner.goal_check_on_generation;
   return run;
 }
 

@@ -47,6 +47,11 @@ struct Params {
   //! also stops early once no cheaper solution can remain (an exhausted open list, or w = 1 and
   //! the best f reaching the incumbent's cost).
   int improve_iterations = 0;
+  //! Stop improving once the incumbent costs at most (1 + improve_gap) times h(start): for an
+  //! admissible heuristic h(start) is a lower bound on every solution's cost
+  //! (Result::cost_lower_bound), so the incumbent is then within that factor of the optimum.
+  //! 0: no such stop.
+  double improve_gap = 0.0;
   //! After each improvement, start the search over from the root with the lower weight (the
   //! incumbent prunes it), instead of re-keying the open list and going on: restarting
   //! weighted A* (Richter, Thayer and Ruml, ICAPS 2010), which finds better solutions sooner on

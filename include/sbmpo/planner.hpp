@@ -259,6 +259,7 @@ class Planner {
     const auto key_of = [this](std::uint32_t id) noexcept { return key_for(pool_[id].x); };
     grid_.assign(key_for(start), 0, key_of);
     open_.push({w * root.h, root.h, 0});
+    r.cost_lower_bound = root.h;
 
     std::uint32_t best = 0;  // lowest h seen: the best partial path
     Status stop = Status::OpenListExhausted;
@@ -338,6 +339,10 @@ class Planner {
         }
         if (!p.improve_until_time_budget && r.iterations >= improve_deadline) {
           stop = Status::Solved;
+          break;
+        }
+        if (p.improve_gap > 0.0 && incumbent_.cost <= (1.0 + p.improve_gap) * r.cost_lower_bound) {
+          stop = Status::Solved;  // within improve_gap of the lower bound h(start)
           break;
         }
       }
@@ -606,6 +611,7 @@ class Planner {
       return "heuristic_weight";
     if (!(p.final_weight >= 0.0) || !std::isfinite(p.final_weight)) return "final_weight";
     if (p.improve_iterations < 0) return "improve_iterations";
+    if (!(p.improve_gap >= 0.0) || !std::isfinite(p.improve_gap)) return "improve_gap";
     if (p.connect_every < 0) return "connect_every";
     if (p.grid_dims < 1 || p.grid_dims > kMaxGridDims) return "grid_dims";
     constexpr int state_dim = state_dim_or_zero();
@@ -646,6 +652,7 @@ class Planner {
     r.first_solution_time_s = -1.0;
     r.first_solution_iterations = -1;
     r.optimality_proven = false;
+    r.cost_lower_bound = 0.0;
     r.warm_started = false;
     r.warm_start_vertices = 0;
   }

@@ -78,6 +78,8 @@ struct Result {
   //! True when the search ended because nothing cheaper could remain (within the heuristic's
   //! admissibility and the sampled graph), not because a limit or the improvement budget ran out.
   bool optimality_proven = false;
+  //! h(start): a lower bound on every solution's cost when the heuristic is admissible.
+  double cost_lower_bound = 0.0;
   bool warm_started = false;     //!< the warm-start chain was valid, reached the goal and became the first incumbent
   int warm_start_vertices = 0;   //!< vertices the warm-start chain put in the graph
 

@@ -12,6 +12,7 @@
 #include <ostream>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -56,6 +57,17 @@ struct PlanSummary {
   std::uint64_t seed = 0;
   std::size_t waypoints = 0;
   spacecraft::TrajectoryMetrics metrics;  //!< spacecraft::measure of the (partial) path
+  // The search, as the anytime schedule ran it (sbmpo::Result):
+  double first_solution_time_s = -1.0;  //!< since plan() started, s (-1: none)
+  std::vector<Improvement> improvements;  //!< the incumbent's history: first solution, then each cheaper one
+  double cost_lower_bound = 0.0;  //!< h(start), in the cost's unit
+  bool optimality_proven = false;  //!< nothing cheaper could remain (within the heuristic's bound)
+  bool analytic_connection = true;  //!< planner.analytic_connection
+  std::int64_t connect_attempts = 0;
+  int connected_segments = 0;  //!< trailing edges of the plan from the analytic connection
+  //! planner.goal_check_on_generation: true stops at the first goal vertex generated (faster, not
+  //! A*'s optimality), false at the first one selected for expansion (A*, the paper).
+  bool goal_check_on_generation = false;
 };
 
 namespace detail::summary {
@@ -99,6 +111,17 @@ inline Json summary_json(const PlanSummary& s) {
   j["nodes"] = s.nodes;
   j["planning_time_s"] = s.planning_time_s;
   j["seed"] = s.seed;
+  Json hist = Json::array();
+  for (const Improvement& im : s.improvements)
+    hist.push_back(Json{{"time_s", im.time_s}, {"cost", im.cost}, {"iterations", im.iterations}});
+  j["search"] = Json{{"first_solution_time_s", s.first_solution_time_s},
+                     {"cost_lower_bound", s.cost_lower_bound},
+                     {"improvements", hist},
+                     {"optimality_proven", s.optimality_proven},
+                     {"analytic_connection", s.analytic_connection},
+                     {"connect_attempts", s.connect_attempts},
+                     {"connected_segments", s.connected_segments},
+                     {"goal_check", s.goal_check_on_generation ? "on_generation" : "on_selection"}};
   return j;
 }
 
@@ -127,6 +150,10 @@ inline std::string human_summary(const PlanSummary& s) {
        d::fixed(m.final_errors.angular_velocity_radps * d::kRadToDeg, 3) + " deg/s. The search expanded " +
        std::to_string(s.iterations) + " vertices and stored " + std::to_string(s.nodes) + " nodes in " +
        d::fixed(s.planning_time_s, 3) + " s (seed " + std::to_string(s.seed) + ").";
+  if (s.first_solution_time_s >= 0.0 && !s.improvements.empty())
+    o += " First solution after " + d::fixed(s.first_solution_time_s, 3) + " s (cost " +
+         d::fixed(s.improvements.front().cost, 2) + "), " + std::to_string(s.improvements.size() - 1) +
+         " improvement(s)" + (s.optimality_proven ? ", optimal within the heuristic's bound." : ".");
   if (s.dynamics.model != spacecraft::DynamicsChoice::Model::FreeSpace)
     o += std::string(" Dynamics: ") + to_string(s.dynamics.model) + ".";
   return o;

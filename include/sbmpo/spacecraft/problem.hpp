@@ -211,6 +211,7 @@ inline ProblemError Problem::validate() const {
     return bad("planner.grid.angular_velocity_deg_s", "must be >= 6e-8 deg/s");
   if (s.connect_every < 0) return bad("planner.connect_every", "must be >= 0");
   if (s.improve_iterations < 0) return bad("planner.improve_iterations", "must be >= 0");
+  if (!(s.improve_gap >= 0.0) || !std::isfinite(s.improve_gap)) return bad("planner.improve_gap", "must be finite and >= 0");
   if (!(s.final_weight >= 0.0) || !std::isfinite(s.final_weight) || s.final_weight > 1e3)
     return bad("planner.final_weight", "must be in [0, 1000]");
   if (!(s.clearance_m >= 0.0) || !std::isfinite(s.clearance_m))

@@ -237,6 +237,7 @@ class RendezvousPlanner {
     p.heuristic_weight = s.heuristic_weight;
     p.final_weight = s.final_weight;
     p.improve_iterations = s.improve_iterations;
+    p.improve_gap = s.improve_gap;
     p.improve_until_time_budget = s.improve_until_time_budget;
     p.restart_on_improvement = s.restart_on_improvement;
     p.goal_check_on_generation = s.goal_check_on_generation;

@@ -59,7 +59,10 @@ struct RendezvousSettings {
   double heuristic_weight = 2.0;     //!< f = g + w h for the first solution (w > 1: weighted A*)
   double final_weight = 1.0;         //!< anytime: the weight falls toward this after each improvement
   //! Anytime: expansions spent improving after the first solution (0: return the first).
-  int improve_iterations = 10000;
+  int improve_iterations = 2000;
+  //! Anytime: stop improving once the cost is within this fraction of h(start), a lower bound
+  //! (0: improve for improve_iterations). 1 %: an incumbent that close is kept as it is.
+  double improve_gap = 0.01;
   //! Anytime: improve until time_budget_s instead (results then depend on the machine's speed).
   bool improve_until_time_budget = false;
   //! Anytime: restart the search after each improvement (restarting weighted A*) instead of
@@ -83,7 +86,7 @@ struct RendezvousSettings {
   //! admissible heuristic and w = 1; true finds one sooner, possibly costlier.
   bool goal_check_on_generation = false;
   bool analytic_connection = true;   //!< try RendezvousConnector on selected vertices
-  int connect_every = 1;             //!< ... on every N-th expansion
+  int connect_every = 4;             //!< ... on every N-th expansion (the root first)
   double connect_max_distance_m = std::numeric_limits<double>::infinity();
   double cruise_speed_mps = 0.0;     //!< straight-line connections: cruise cap (0 = none)
   ModelOptions model{};              //!< RK4 sub-steps and guards

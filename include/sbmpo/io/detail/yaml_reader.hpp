@@ -600,7 +600,7 @@ inline void read_planner(const Reader& rd, const Item& it, spacecraft::Rendezvou
                      "seed", "grid", "max_iterations", "max_nodes", "time_budget_s",
                      "heuristic_weight", "imminent_collision", "clearance_m",
                      "goal_check_on_generation", "analytic_connection", "connect_every",
-                     "improve_iterations", "improve_until_time_budget", "restart_on_improvement",
+                     "improve_iterations", "improve_gap", "improve_until_time_budget", "restart_on_improvement",
                      "final_weight", "guided_samples", "aim_offset", "min_step_s", "step_fraction",
                      "grid_coarsening_m", "max_grid_level", "heuristic_assume_aligned", "heuristic_local_widening",
                      "distance_time_weight_mps", "fuel_time_weight_mps2", "synchronize_axes",
@@ -655,6 +655,7 @@ inline void read_planner(const Reader& rd, const Item& it, spacecraft::Rendezvou
   if (const Item c = rd.child(it, "analytic_connection"); Reader::present(c)) p.analytic_connection = rd.boolean(c);
   if (const Item c = rd.child(it, "connect_every"); Reader::present(c))
     p.connect_every = static_cast<int>(rd.integer(c, 1, 2000000000));
+  if (const Item c = rd.child(it, "improve_gap"); Reader::present(c)) p.improve_gap = rd.non_negative(c);
   if (const Item c = rd.child(it, "improve_iterations"); Reader::present(c))
     p.improve_iterations = static_cast<int>(rd.integer(c, 0, 2000000000));
   if (const Item c = rd.child(it, "improve_until_time_budget"); Reader::present(c))
