@@ -100,3 +100,21 @@ endif()
 if(SBMPO_HAVE_RENDEZVOUS)
   sbmpo_bench_exe(search_alone SOURCES search_alone.cpp LIBS sbmpo::fcl)
 endif()
+
+# ---- scenario families (issue 10 section 6): bench/families.py drives sbmpo-plan and the verifier --
+#   /usr/bin/python3 bench/families.py [--budget 3] [--update-results]   (see bench/RESULTS.md)
+# The quick run: the first instance of six families, connection on, into BUILD/families-quick.
+# The generator check is a plain test: the shipped YAML is what the seed generates.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME families_generator_check
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/gen_families.py --check
+                   --out ${PROJECT_SOURCE_DIR}/examples/families)
+  set_tests_properties(families_generator_check PROPERTIES TIMEOUT 60)
+  if(TARGET sbmpo-plan)
+    add_test(NAME bench_families_quick
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/families.py --build ${PROJECT_BINARY_DIR} --cli $<TARGET_FILE:sbmpo-plan>
+                     --outdir ${CMAKE_CURRENT_BINARY_DIR}/families-quick --instances 1 --modes on --no-extras
+                     --families spheres_min_time,wall_off_line,station_behind,tunnel,rotated_goal,hcw_min_time)
+    set_tests_properties(bench_families_quick PROPERTIES LABELS bench TIMEOUT 120)
+  endif()
+endif()
