@@ -37,6 +37,8 @@ runs, and the median and worst ratio of the cost achieved to a lower bound:
                 eigenvalue. Under HCW the natural accelerations are not included, so LB_t is then
                 a free-space reference, not a strict bound (marked).
   min_fuel      not ratioed.
+Exit status: 1 when the verifier rejects any plan that sbmpo-plan called solved (or, with
+--min-rate F, when a family and mode solves less than F); 2 on usage errors; else 0.
 Failures are counted by the summary's status (node_limit, time_limit, ...), or `unverified`
 with the failed checks.
 """
@@ -454,6 +456,10 @@ def main(argv=None):
         with open(path, "w", encoding="utf-8") as f:
             f.write(res)
         print("families.py: updated the families section of %s" % path)
+    bad = [r["scenario"] + " (" + r["mode"] + ")" for r in rows if r["solved"] and not r["verified"]]
+    if bad:
+        print("families.py: the verifier rejects %d claimed successes: %s" % (len(bad), ", ".join(bad)), file=sys.stderr)
+        return 1
     if a.min_rate is not None and any(v < a.min_rate for v in worst.values()):
         return 1
     return 0
