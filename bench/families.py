@@ -177,7 +177,8 @@ def prepare(src, dst, mode, budget, extra=()):
     if "\nplanner:\n" not in text:
         text += "planner:\n"
     assert text.rstrip("\n").split("\n")[-1].startswith("  "), src  # planner is the last block
-    text += "  time_budget_s: %r          # added by bench/families.py\n" % budget
+    if not any(kv.split(":")[0].strip() == "time_budget_s" for kv in extra):
+        text += "  time_budget_s: %r          # added by bench/families.py\n" % budget
     if mode == "off":
         text += "  analytic_connection: false   # added by bench/families.py\n"
     for kv in extra:
@@ -398,7 +399,7 @@ def main(argv=None):
     cmd = "/usr/bin/python3 bench/families.py " + " ".join(argv if argv is not None else sys.argv[1:])
     md = ["### Scenario families (%s)" % stamp, "",
           "Command: `%s` (from the repository root, `build/src/sbmpo-plan` built Release; %s, %d cores; "
-          "%d runs planned in %.0f s, %d plans verified). Library defaults except `time_budget_s: %g` (and "
+          "%d runs planned in %.0f s, %d plans verified). Library defaults except `time_budget_s: %g` (unless set below; and "
           "`analytic_connection: false` for `off`)%s. Scenarios: `examples/families/` "
           "(`/usr/bin/python3 scripts/gen_families.py --check`). Lower bounds (LB) and columns: bench/families.py's docstring."
           % (cmd.strip(), platform.node() or "host", os.cpu_count() or 0, len(jobs), t_plan, len(to_verify), a.budget,
