@@ -110,6 +110,8 @@ if(EXISTS /usr/bin/python3)
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/gen_families.py --check
                    --out ${PROJECT_SOURCE_DIR}/examples/families)
   set_tests_properties(families_generator_check PROPERTIES TIMEOUT 60)
+  add_test(NAME families_lower_bounds COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_families_bounds.py)
+  set_tests_properties(families_lower_bounds PROPERTIES TIMEOUT 60)
   if(TARGET sbmpo-plan)
     add_test(NAME bench_families_quick
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/families.py --build ${PROJECT_BINARY_DIR} --cli $<TARGET_FILE:sbmpo-plan>
