@@ -14,6 +14,9 @@
 #include <random>
 
 #include "obstacle_fixtures.hpp"
+#include "sbmpo/constraints.hpp"
+#include "sbmpo/spacecraft/constraints/approach_constraints.hpp"
+#include "sbmpo/spacecraft/problem_planner.hpp"
 #include "sbmpo/spacecraft/rendezvous.hpp"
 
 namespace {
@@ -231,5 +234,83 @@ std::string param_name(const ::testing::TestParamInfo<int>& info) {
   return names[info.param];
 }
 INSTANTIATE_TEST_SUITE_P(Obstacles, NoAllocationKind, ::testing::Values(0, 1, 2, 3, 4, 5), param_name);
+
+
+// The approach checker (approach_constraints.hpp) composed with the obstacles, free space and
+// HCW: every check, and whole plans, allocate nothing.
+sc::ApproachRules approach_rules() {
+  sc::ApproachRules a;
+  a.enabled = true;
+  a.port_position_m = Vector3d(0.0, -2.0, 0.0);
+  a.port_axis = Vector3d(0.0, -1.0, 0.0);
+  a.cone = {true, 10.0 * 3.14159265358979323846 / 180.0, 30.0};
+  a.closing_speed = {true, 0.01, 0.03};
+  a.keep_out = {true, Vector3d::Zero(), 20.0};
+  a.plume = {true, 20.0, 30.0 * 3.14159265358979323846 / 180.0};
+  a.passive_safety = {true, 1800.0};
+  return a;
+}
+
+TEST(NoAllocationApproach, ChecksAndWholePlans) {
+  using Env = sbmpo::AllOf<sc::ObstacleField, sc::ApproachConstraints>;
+  for (double n : {0.0, 0.00113}) {
+    sc::Problem p;
+    p.start = sc::paper_start_state();
+    p.start.segment<3>(sc::kPos) = Vector3d(40.0, -60.0, 10.0);
+    p.goal = sc::paper_goal(sc::standard_tolerance());
+    p.goal.position_m = Vector3d(0.0, -40.0, 0.0);
+    p.obstacles = clutter(0);
+    p.approach = approach_rules();
+    if (n > 0.0) {
+      p.dynamics.model = sc::DynamicsChoice::Model::Hcw;
+      p.dynamics.mean_motion_radps = n;
+    }
+    p.planner.max_iterations = 800;
+    sc::ObstacleField f;
+    ASSERT_FALSE(sc::make_obstacle_field(p, f));
+    const sc::ApproachConstraints ap = sc::make_approach_constraints(p);
+    const Env env(f, ap);
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<sc::State> xs, next;
+    std::vector<sc::Control> us;
+    const sc::SpacecraftModel<Env> model(sc::SpacecraftParams{}, env);
+    for (int k = 0; k < 2000; ++k) {
+      const Vector3d r = Vector3d(0.0, -2.0, 0.0) + 45.0 * Vector3d(u(rng), u(rng), u(rng));
+      xs.push_back(make_state(r, 0.3 * Vector3d(u(rng), u(rng), u(rng)),
+                              Quaterniond(brute::rotation(brute::random_quaternion(rng))), Vector3d::Zero()));
+      sc::Control c;
+      c << u(rng), u(rng), u(rng), 0.0, 0.0, 0.0;
+      us.push_back(c);
+      next.push_back(model.step(xs.back(), c, 5.0));
+    }
+    int valid = 0;
+    Counting c;
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      valid += env.state_valid(xs[k]);
+      valid += env.edge_valid(xs[k], us[k], next[k], 5.0);
+      valid += env.edge_collision_free(xs[k], us[k], next[k], 5.0);
+      valid += ap.passively_safe(xs[k].segment<3>(sc::kPos), xs[k].segment<3>(sc::kVel));
+      sc::State out;
+      valid += model.propagate_connection(xs[k], us[k], 5.0, out);
+    }
+    long na = c.stop();
+    if (na) print_first_site();
+    EXPECT_EQ(na, 0) << "n = " << n;
+    EXPECT_GT(valid, 0);
+    EXPECT_LT(valid, 5 * static_cast<int>(xs.size())) << "some checks must fail";
+
+    sc::ProblemPlanner<Env> planner;
+    ASSERT_FALSE(planner.configure(p, env));
+    for (int round = 0; round < 2; ++round) {
+      Counting c2;
+      const auto& r = planner.plan();
+      na = c2.stop();
+      if (na) print_first_site();
+      EXPECT_EQ(na, 0) << "n = " << n << ", round " << round;
+      EXPECT_GT(r.nodes + r.connect_attempts, 10);
+    }
+  }
+}
 
 }  // namespace

@@ -112,6 +112,31 @@ struct ObstacleFieldOptions {
   //! Rate of a rotating target frame (rad/s; a circular orbit's mean motion), 0 in free space:
   //! enters the bound on the attitude's deviation from the reference curve.
   double frame_rate_radps = 0.0;
+  //! The contact rule of the docking approach (README, "Docking approach"): while the chaser's
+  //! centre is inside this corridor (approach.hpp: within range_m of the port and within
+  //! half_angle_rad of its axis, target frame), the obstacles flagged `target_body` are checked
+  //! against the chaser's real box with `contact_margin_m` instead of clearance_margin_m (an
+  //! edge uses it when both its end states are inside), and eq. (10) ignores them; everywhere
+  //! else the clearance margin holds. Off by default.
+  struct ContactCorridor {
+    bool enabled = false;
+    Eigen::Vector3d port_m = Eigen::Vector3d::Zero();  //!< T
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitX();   //!< unit, out of the port, T
+    double half_angle_rad = 0.0;
+    double range_m = 0.0;
+    bool contains(const Eigen::Vector3d& r) const noexcept {
+      if (!enabled) return false;
+      const Eigen::Vector3d rel = r - port_m;
+      const double rho = rel.norm();
+      if (rho > range_m) return false;
+      if (rho < 1e-9) return true;
+      return std::atan2(rel.cross(axis).norm(), rel.dot(axis)) <= half_angle_rad;
+    }
+  } contact;
+  //! Clearance kept from the target's body inside the corridor, m (>= 0). Twice the default
+  //! edge tolerance: the points between an edge's certified poses may come edge_tolerance_m
+  //! closer, and the body must never be touched.
+  double contact_margin_m = 0.02;
 };
 
 //! Counters shared by every copy of a field (relaxed atomics; approximate under contention).
@@ -458,6 +483,8 @@ class BasicObstacleField<obstacles::KindList<G...>> {
     if (!(o.edge_tolerance_m > 0.0) || !std::isfinite(o.edge_tolerance_m))
       return ProblemError{"edge_tolerance_m", "must be finite and > 0"};
     if (o.max_work_per_query < 16) return ProblemError{"max_work_per_query", "must be >= 16"};
+    if (!(o.contact_margin_m >= 0.0) || !std::isfinite(o.contact_margin_m))
+      return ProblemError{"contact_margin_m", "must be finite and >= 0"};
     if (!(o.frame_rate_radps >= 0.0) || !std::isfinite(o.frame_rate_radps))
       return ProblemError{"dynamics.mean_motion_rad_s", "must be finite and >= 0"};
     options_ = o;
@@ -482,6 +509,12 @@ class BasicObstacleField<obstacles::KindList<G...>> {
     return true;
   }
 
+  //! The contact rule: obstacle `source` (Problem index) is part of the target's body and the
+  //! chaser is inside the corridor.
+  bool contact_relief(std::uint32_t source, bool in_corridor) const noexcept {
+    return in_corridor && data_->target_body[source] != 0;
+  }
+
   bool count_limit() const noexcept {
     if (data_) data_->work_limit.fetch_add(1, std::memory_order_relaxed);
     return false;
@@ -492,6 +525,7 @@ class BasicObstacleField<obstacles::KindList<G...>> {
   bool find_violation(const geometry::Pose& pose, geometry::WorkMeter& work, int* first) const noexcept {
     const double m = options_.clearance_margin_m;
     const double reach = rho_ + m;
+    const bool in_corridor = options_.contact.contains(pose.p);
     bool found = false;
     for_each_set([&](const auto& set, std::size_t) {
       return set.tree.visit(
@@ -501,7 +535,8 @@ class BasicObstacleField<obstacles::KindList<G...>> {
             const geometry::Ball& ball = set.balls[k];
             const double lim = ball.r + reach;
             if ((ball.c - pose.p).squaredNorm() > lim * lim) return !work.exhausted();
-            if (set.items[k].clearance(half_, pose, m, work) >= m) return !work.exhausted();
+            const double mk = contact_relief(set.source[k], in_corridor) ? options_.contact_margin_m : m;
+            if (set.items[k].clearance(half_, pose, mk, work) >= mk) return !work.exhausted();
             found = true;
             if (first == nullptr) return false;
             const int idx = static_cast<int>(set.source[k]);
@@ -543,6 +578,8 @@ class BasicObstacleField<obstacles::KindList<G...>> {
     const Eigen::Vector3d& a = curve.start();
     const Eigen::Vector3d& b = curve.end();
     const geometry::SegmentSlabs chord(a, b);
+    const bool in_corridor = options_.contact.contains(from.segment<3>(kPos)) &&
+                             options_.contact.contains(to.segment<3>(kPos));
     SweepResult verdict = SweepResult::Free;
     for_each_set([&](const auto& set, std::size_t) {
       return set.tree.visit(
@@ -555,8 +592,9 @@ class BasicObstacleField<obstacles::KindList<G...>> {
               return !work.exhausted();
             const auto& g = set.items[k];
             curve.prepare_attitude();
+            const double mk = contact_relief(set.source[k], in_corridor) ? options_.contact_margin_m : m;
             verdict = sweep_edge(
-                curve, m, rho_, tol,
+                curve, mk, rho_, tol,
                 [&](const geometry::Pose& p, double cap) noexcept { return g.clearance(half_, p, cap, work); },
                 work);
             return verdict == SweepResult::Free && !work.exhausted();
@@ -583,6 +621,7 @@ class BasicObstacleField<obstacles::KindList<G...>> {
     if (!(v2 > 0.0) || !std::isfinite(v2) || !r0.allFinite() || !(a > 0.0)) return Doom::Kept;
     // Only obstacles with sd(r0) < v^2 / (2 a) + delta can doom (imminent_collision.hpp).
     const double reach = v2 / (2.0 * a) + delta_;
+    const bool in_corridor = options_.contact.contains(r0);
     bool doomed = false;
     for_each_set([&](const auto& set, std::size_t) {
       return set.tree.visit(
@@ -591,6 +630,7 @@ class BasicObstacleField<obstacles::KindList<G...>> {
             work.spend(1);
             const geometry::Ball& ball = set.balls[k];
             if ((ball.c - r0).norm() - ball.r >= reach) return !work.exhausted();
+            if (contact_relief(set.source[k], in_corridor)) return !work.exhausted();
             const auto& g = set.items[k];
             doomed = doomed_by_obstacle(
                 [&](const Eigen::Vector3d& p) noexcept { return g.signed_distance(p, geometry::kInf, work); },
@@ -627,6 +667,14 @@ inline ObstacleFieldOptions obstacle_field_options(const Problem& problem) noexc
   o.imminent_collision = problem.planner.imminent_collision;
   o.frame_rate_radps =
       problem.dynamics.model == DynamicsChoice::Model::Hcw ? problem.dynamics.mean_motion_radps : 0.0;
+  const ApproachRules& a = problem.approach;
+  if (a.enabled && a.cone.enabled) {
+    o.contact.enabled = true;
+    o.contact.port_m = a.port_position_m;
+    o.contact.axis = a.port_axis;
+    o.contact.half_angle_rad = a.cone.half_angle_rad;
+    o.contact.range_m = a.cone.range_m;
+  }
   return o;
 }
 
