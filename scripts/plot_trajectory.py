@@ -124,6 +124,15 @@ def scene_from_yaml(path):
         if kind == "mesh":
             ob["file"] = os.path.join(base, o["file"])
         scene["obstacles"].append(ob)
+    ap = doc.get("approach")
+    if ap and ap.get("port"):
+        a = {"port": {"position": ap["port"]["position"], "axis": ap["port"]["axis"]}}
+        if ap.get("cone"):
+            a["cone"] = dict(ap["cone"])
+        if ap.get("keep_out_sphere"):
+            k = ap["keep_out_sphere"]
+            a["keep_out_sphere"] = {"center": k.get("center", [0, 0, 0]), "radius_m": k["radius_m"]}
+        scene["approach"] = a
     return scene
 
 
@@ -173,6 +182,48 @@ def draw_sphere(ax, c, r):
     ys = [[c[1] + r * math.sin(u) * math.sin(v) for u in us] for v in vs]
     zs = [[c[2] + r * math.cos(v) for u in us] for v in vs]
     ax.plot_surface(_np(xs), _np(ys), _np(zs), color="tab:red", alpha=0.35, linewidth=0)
+
+
+def draw_approach(ax, ap):
+    """The port (a marker and its axis), the corridor cone and the keep-out sphere (wireframe)."""
+    p = ap["port"]["position"]
+    a = ap["port"]["axis"]
+    n = math.sqrt(sum(x * x for x in a)) or 1.0
+    a = [x / n for x in a]
+    ax.scatter([p[0]], [p[1]], [p[2]], color="tab:green", marker="*", s=80, label="port")
+    pts = [p]
+    if "cone" in ap:
+        L = ap["cone"]["range_m"]
+        h = math.radians(ap["cone"]["half_angle_deg"])
+        # two unit vectors across the axis
+        t = [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0]
+        e1 = [a[1] * t[2] - a[2] * t[1], a[2] * t[0] - a[0] * t[2], a[0] * t[1] - a[1] * t[0]]
+        m = math.sqrt(sum(x * x for x in e1))
+        e1 = [x / m for x in e1]
+        e2 = [a[1] * e1[2] - a[2] * e1[1], a[2] * e1[0] - a[0] * e1[2], a[0] * e1[1] - a[1] * e1[0]]
+        ring = []
+        for i in range(25):
+            u = 2 * math.pi * i / 24
+            ring.append([p[k] + L * math.cos(h) * a[k] + L * math.sin(h) * (math.cos(u) * e1[k] + math.sin(u) * e2[k])
+                         for k in range(3)])
+        ax.plot([q[0] for q in ring], [q[1] for q in ring], [q[2] for q in ring], color="tab:green", linewidth=0.8)
+        for q in ring[::6]:
+            ax.plot([p[0], q[0]], [p[1], q[1]], [p[2], q[2]], color="tab:green", linewidth=0.8)
+        ax.plot([], [], color="tab:green", label="approach corridor")
+        pts += ring
+    if "keep_out_sphere" in ap:
+        c, r = ap["keep_out_sphere"]["center"], ap["keep_out_sphere"]["radius_m"]
+        us = [2 * math.pi * i / 24 for i in range(25)]
+        for k in range(3):  # three great circles
+            ring = []
+            for u in us:
+                v = [0.0, 0.0, 0.0]
+                v[k], v[(k + 1) % 3] = r * math.cos(u), r * math.sin(u)
+                ring.append([c[j] + v[j] for j in range(3)])
+            ax.plot([q[0] for q in ring], [q[1] for q in ring], [q[2] for q in ring], color="tab:orange",
+                    linewidth=0.7, linestyle="--", label="keep-out sphere" if k == 0 else None)
+        pts += [[c[j] - r for j in range(3)], [c[j] + r for j in range(3)]]
+    return pts
 
 
 def _np(a):
@@ -291,6 +342,8 @@ def main():
         c = o["center"]
         r = o.get("radius", max(o.get("size", [1, 1, 1])) / 2)
         pts += [[c[i] - r for i in range(3)], [c[i] + r for i in range(3)]]
+    if scene.get("approach"):
+        pts += draw_approach(ax, scene["approach"])
     span = max(max(p[i] for p in pts) - min(p[i] for p in pts) for i in range(3)) if pts else 1
     frame_len = max(0.08 * span, 0.5)
     if path:

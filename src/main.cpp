@@ -180,8 +180,6 @@ void charge_load_time(sc::Problem& p, Clock::time_point start) {
 //! What the library's facade does not fly yet, said once per scenario (not an error).
 std::vector<std::string> notes_for(const io::LoadedScenario& s) {
   std::vector<std::string> notes;
-  if (s.problem.approach.enabled)
-    notes.push_back(s.file + ": approach: parsed and validated, but this planner version does not enforce the rules");
   if (s.closed_loop) notes.push_back(s.file + ": closed_loop: parsed and validated; the closed-loop simulator is not part of this version");
   return notes;
 }
@@ -289,6 +287,12 @@ PlanRun plan_scenario(Planner& planner, io::LoadedScenario& s, Clock::time_point
   sum.seed = s.problem.planner.seed;
   sum.waypoints = r.states.size();
   sum.metrics = planner.metrics(r);
+  if (s.problem.approach.enabled) {
+    sc::ApproachCheckOptions exact;  // the definitions' limits, no planner margin
+    exact.cone_margin_rad = exact.speed_margin_mps = exact.distance_margin_m = exact.plume_margin_rad = 0.0;
+    sum.approach = true;
+    sum.approach_margins = sc::make_approach_constraints(s.problem, exact).margins_along(r.states, r.controls, r.times_s);
+  }
   return run;
 }
 

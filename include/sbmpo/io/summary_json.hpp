@@ -17,6 +17,7 @@
 
 #include "sbmpo/io/text.hpp"
 #include "sbmpo/spacecraft/attitude.hpp"
+#include "sbmpo/spacecraft/constraints/approach_constraints.hpp"
 #include "sbmpo/spacecraft/problem.hpp"
 #include "sbmpo/spacecraft/rendezvous.hpp"
 
@@ -56,6 +57,11 @@ struct PlanSummary {
   std::uint64_t seed = 0;
   std::size_t waypoints = 0;
   spacecraft::TrajectoryMetrics metrics;  //!< spacecraft::measure of the (partial) path
+  //! The scenario has an `approach` block: the worst margin of each rule over the (partial)
+  //! path, exact definitions (ApproachConstraints::margins_along); NaN (null) for a rule that is
+  //! off or that no point of the path falls under.
+  bool approach = false;
+  spacecraft::ApproachMargins approach_margins;
 };
 
 namespace detail::summary {
@@ -94,6 +100,14 @@ inline Json summary_json(const PlanSummary& s) {
                           {"velocity_mps", m.final_errors.velocity_mps},
                           {"attitude_deg", m.final_errors.attitude_rad * d::kRadToDeg},
                           {"angular_velocity_deg_s", m.final_errors.angular_velocity_radps * d::kRadToDeg}};
+  if (s.approach) {
+    const auto& a = s.approach_margins;
+    j["approach_margins"] = Json{{"cone_angle_deg", a.cone_deg},
+                                 {"closing_speed_mps", a.closing_speed_mps},
+                                 {"keep_out_clearance_m", a.keep_out_m},
+                                 {"plume_angle_deg", a.plume_deg},
+                                 {"passive_safety_miss_m", a.passive_safety_m}};
+  }
   j["waypoints"] = s.waypoints;
   j["iterations"] = s.iterations;
   j["nodes"] = s.nodes;
@@ -129,6 +143,13 @@ inline std::string human_summary(const PlanSummary& s) {
        d::fixed(s.planning_time_s, 3) + " s (seed " + std::to_string(s.seed) + ").";
   if (s.dynamics.model != spacecraft::DynamicsChoice::Model::FreeSpace)
     o += std::string(" Dynamics: ") + to_string(s.dynamics.model) + ".";
+  if (s.approach) {
+    const auto& a = s.approach_margins;
+    const auto f = [](double v, int digits) { return std::isfinite(v) ? d::fixed(v, digits) : std::string("n/a"); };
+    o += " Approach margins (>= 0 holds): cone " + f(a.cone_deg, 3) + " deg, closing speed " +
+         f(a.closing_speed_mps, 4) + " m/s, keep-out " + f(a.keep_out_m, 3) + " m, plume " + f(a.plume_deg, 2) +
+         " deg, passive safety " + f(a.passive_safety_m, 3) + " m.";
+  }
   return o;
 }
 
@@ -175,6 +196,16 @@ Json scene_json(const spacecraft::Problem& p, const Trajectory& t, const std::ve
     obs.push_back(e);
   }
   j["obstacles"] = obs;
+  if (p.approach.enabled) {
+    const sc::ApproachRules& a = p.approach;
+    Json ap = Json::object();
+    ap["port"] = Json{{"position", d::vec(a.port_position_m)}, {"axis", d::vec(a.port_axis)}};
+    if (a.cone.enabled)
+      ap["cone"] = Json{{"half_angle_deg", a.cone.half_angle_rad * d::kRadToDeg}, {"range_m", a.cone.range_m}};
+    if (a.keep_out.enabled)
+      ap["keep_out_sphere"] = Json{{"center", d::vec(a.keep_out.center_m)}, {"radius_m", a.keep_out.radius_m}};
+    j["approach"] = ap;
+  }
   Json eul = Json::array();
   for (const auto& x : t.states) {
     const Eigen::Vector3d e = sc::euler_zyx_rad_from_quat(x.template segment<4>(sc::kQuat)) * d::kRadToDeg;

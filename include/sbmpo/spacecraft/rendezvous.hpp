@@ -19,6 +19,7 @@
 #include "sbmpo/spacecraft/attitude.hpp"
 #include "sbmpo/spacecraft/dynamics/model.hpp"
 #include "sbmpo/spacecraft/goal.hpp"
+#include "sbmpo/spacecraft/guidance/approach_connector.hpp"
 #include "sbmpo/spacecraft/guidance/connector.hpp"
 #include "sbmpo/spacecraft/guidance/costs.hpp"
 #include "sbmpo/spacecraft/guidance/directional_time.hpp"
@@ -59,7 +60,7 @@ class RendezvousPlanner {
   using Sampler = BasicRendezvousSampler<Dynamics>;
   template <class H, class C>
   using PlannerT = Planner<State, Control, Model, H, GoalRegion, C, Sampler,
-                           RendezvousConnector<Dynamics>, GoalDistanceLevels>;
+                           ApproachConnector<Dynamics>, GoalDistanceLevels>;
   using TimeBound = BasicMinTimeHeuristic<Dynamics>;
   using TimeHeuristic = BasicDirectionalMinTimeHeuristic<Dynamics>;
   using DistanceHeuristic = TimeRegularizedHeuristic<BasicMinDistanceHeuristic<Dynamics>, TimeBound>;
@@ -111,7 +112,7 @@ class RendezvousPlanner {
     co.max_distance_m = s.connect_max_distance_m;
     co.cruise_speed_mps = s.cruise_speed_mps;
     co.synchronize_axes = s.synchronize_axes;
-    RendezvousConnector<Dynamics> conn(craft, goal, co, s.model, dynamics);
+    ApproachConnector<Dynamics> conn(craft, goal, co, s.model, dynamics);
     GoalDistanceLevels levels{goal.position_m, s.grid_coarsening_m, s.max_grid_level};
     Status st = Status::Ok;
     switch (s.objective) {
@@ -159,6 +160,9 @@ class RendezvousPlanner {
       hints.push_back({b.center_m, b.radius_m + inflate});
     }
     set_obstacle_hints(hints);
+    // The approach rules (if any) for the analytic connection: guided approach (approach_connector.hpp).
+    const ApproachConstraints rules = make_approach_constraints(problem);
+    visit_void([&](auto& pl) { pl.connector().set_approach(rules); });
     return {};
   }
   //! The obstacles the sampler's detour aims go around (guidance/samplers.hpp); allocates.
