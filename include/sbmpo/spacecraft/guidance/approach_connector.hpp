@@ -8,9 +8,10 @@
 //!
 //!  1. outside the corridor, fly toward the hold point H = port + axis * 1.15 range_m (outside
 //!     the cone's range), around the keep-out sphere: when the straight line to the aim point
-//!     passes within radius + 10 m of the centre, aim instead 40 deg further round the circle
-//!     of radius + 15 m (in the plane of chaser, centre and aim point), toward the aim point;
-//!  2. from near the hold point, fly to the staging point S = port + axis * 0.85 range_m
+//!     passes within radius + 10 m of the centre, aim instead 25 deg further round a circle (in
+//!     the plane of chaser, centre and aim point, toward the aim point) of radius + 15 m, or
+//!     more to stay 4 m outside the cone's range ball around the port;
+//!  2. from near the hold point, fly to the staging point S = port + axis * 0.95 range_m
 //!     (inside the corridor), the axis line ahead;
 //!  3. inside the corridor, descend along the axis: lateral errors damped, the axial speed
 //!     0.6 x the closing-speed limit, falling to the goal's contact speed before the plume
@@ -72,6 +73,16 @@ class ApproachConnector {
     opt_ = o;
   }
   const ApproachConstraints& approach() const noexcept { return rules_; }
+  //! Why the last guided proposal was declined: 0 none, 1 no governed speed gives an
+  //! acceptable next state, 2 out of pieces, 3 non-finite; the phase (0 hold, 1 stage,
+  //! 2 descent) and the state where it stopped.
+  struct Report {
+    int reason = 0;
+    int phase = 0;
+    int pieces = 0;
+    State at = State::Zero();
+  };
+  const Report& last_report() const noexcept { return report_; }
   Inner& inner() noexcept { return inner_; }
 
   void reset(std::uint64_t seed) noexcept {
@@ -99,7 +110,7 @@ class ApproachConnector {
     const double range = a.cone.enabled ? a.cone.range_m : 30.0;
     const double tan_half = a.cone.enabled ? std::tan(a.cone.half_angle_rad) : 0.2;
     const Vec3 hold = p + ax * (1.15 * range);
-    const Vec3 stage = p + ax * (0.85 * range);
+    const Vec3 stage = p + ax * (0.95 * range);
     const double plume_r = a.plume.enabled ? a.plume.range_m : 0.0;
     const double v_contact = std::fmax(goal_.velocity_mps.dot(-ax), 0.0);
     State x = from;
@@ -114,72 +125,104 @@ class ApproachConnector {
       if (phase <= 1 && rules_.in_corridor(r) && lat.norm() < 0.5 * xi * tan_half) phase = 2;
       Vec3 vcmd;
       bool brake_ok = true;
-      const double h = phase == 2 ? opt_.piece_s : 2.0 * opt_.piece_s;
+      double hk = phase == 2 ? opt_.piece_s : 2.0 * opt_.piece_s;
+      bool last = false;
       if (phase == 2) {
         // The descent: axial speed profile, lateral damping toward the axis.
-        const double rho = rel.norm();
         double vax;
         const double lim = a.closing_speed.enabled ? a.closing_speed.limit_mps(std::fmax(xi, 0.0)) : 1.0;
-        if (xi > plume_r + 2.0) {
-          const double to_go = xi - (plume_r + 2.0);
-          vax = std::fmin(0.6 * lim, v_contact + 0.01 * to_go);
+        const double zone = plume_r + 1.0;
+        if (xi > zone) {
+          // Brake gently (5e-4 m/s^2) to the coast speed of the plume zone's edge, reached 4 m
+          // before it (braking is still allowed there).
+          const double c0 = coast_speed(zone, v_contact);
+          vax = std::fmin(0.6 * lim, std::sqrt(c0 * c0 + 2.0 * 5e-4 * std::fmax(xi - zone - 4.0, 0.0)));
         } else {
-          vax = v_contact;
+          vax = coast_speed(std::fmax(xi, 0.0), v_contact);
           brake_ok = false;
         }
-        (void)rho;
         vcmd = -ax * vax - lat / 60.0;
-        // Near the goal aim at the goal itself (the contact point).
-        if (xi < 1.0) vcmd = -ax * v_contact + (goal_.position_m - r - (goal_.position_m - r).dot(ax) * ax) / 30.0;
+        // The last metres: coast exactly to 0.6 x the position tolerance short of the goal (at
+        // the port itself, the cone's apex, no lateral error would be left to the cone rule).
+        const double d_goal = (r - goal_.position_m).dot(ax) - 0.6 * goal_.tolerance.position_m;
+        const double v_ax = -v.dot(ax);
+        if (v_ax > 1e-4 && d_goal > 0.0 && d_goal < 1.5 * v_ax * hk) {
+          hk = d_goal / v_ax;
+          last = true;
+          if (hk < 1e-3) return decline(2, phase, k, x);
+        }
       } else {
         const Vec3 target = phase == 0 ? hold : stage;
-        Vec3 aim = detour(r, target);
+        const Vec3 aim = phase == 0 ? detour(r, target, true) : target;
         const Vec3 d = aim - r;
         const double dist = d.norm();
         const double end_speed = phase == 1 ? v_contact : 0.0;
-        // Arrive slowly: speed proportional to the distance left (time constant 150 s).
-        const double spd = std::fmin(opt_.cruise_mps, end_speed + dist / 150.0);
+        // Arrive slowly: speed proportional to the distance left (time constant 150 s), and
+        // slow near the keep-out sphere (the same time constant to its surface).
+        double spd = std::fmin(opt_.cruise_mps, end_speed + dist / 150.0);
+        if (phase == 1) spd = std::fmin(spd, coast_speed(plume_r + 1.0, v_contact) + 0.01);
+        if (a.keep_out.enabled && phase == 0) {
+          const double gap = (r - a.keep_out.center_m).norm() - a.keep_out.radius_m;
+          spd = std::fmin(spd, std::fmax(0.01, gap / 150.0));
+        }
         vcmd = dist > 1e-9 ? Vec3(d / dist * spd) : Vec3::Zero();
-        if (phase == 1) vcmd += -ax * 0.0;
       }
-      // Govern the speed: the largest rung whose predicted end state is acceptable.
+      // Govern the speed: the largest rung whose predicted end state is acceptable, and whose
+      // commanded velocity would itself be acceptable there (so the chaser never builds up a
+      // velocity it could not keep).
       Control c = Control::Zero();
       State next;
       bool found = false;
       double scale = 1.0;
-      for (int rung = 0; rung < 12; ++rung, scale *= 0.7) {
+      for (int rung = 0; rung < 14; ++rung, scale *= 0.7) {
         c = command(x, vcmd * scale, brake_ok);
-        next = model_.step(x, c, h);
-        if (!next.allFinite()) return 0;
-        if (rules_.first_violation(next) == ApproachRule::None) {
-          found = true;
-          break;
+        if (last) c.segment<3>(kThrust).setZero();
+        next = model_.step(x, c, hk);
+        if (!next.allFinite()) return decline(3, phase, k, x);
+        if (rules_.first_violation(next) != ApproachRule::None) continue;
+        if (phase != 2) {
+          State want = next;
+          want.segment<3>(kVel) = vcmd * scale;
+          if (rules_.first_violation(want) != ApproachRule::None) continue;
         }
+        found = true;
+        break;
       }
-      if (!found) return 0;
-      // The last metres: coast exactly onto the goal's position along the axis.
-      double hk = h;
-      if (phase == 2) {
-        const double d_goal = (r - goal_.position_m).dot(ax);
-        const double v_ax = -v.dot(ax);
-        if (v_ax > 1e-4 && d_goal > 0.0 && d_goal < 1.5 * v_ax * h) {
-          hk = d_goal / v_ax;
-          c.segment<3>(kThrust).setZero();
-          if (hk < 1e-3) return k;
-          next = model_.step(x, c, hk);
-        }
-      }
+      if (!found) return decline(1, phase, k, x);
       u[k] = c;
       dt_s[k] = hk;
       x = next;
       if (goal_.contains(x)) return k + 1;
-      // Close to the goal: finish with a shorter piece if the next would overshoot.
     }
+    return decline(2, phase, capacity, x);
+  }
+
+  //! The axial speed (m/s) to have at `xi` metres out along the axis so that coasting (natural
+  //! acceleration only, no braking) arrives at the port at `v_end`: v^2 = v_end^2 - 2 W(xi), W
+  //! the work per unit mass of the natural acceleration along -axis over [0, xi] (it is linear
+  //! in position, so W is quadratic in xi). Free space: v_end.
+  double coast_speed(double xi, double v_end) const noexcept {
+    if constexpr (!Dynamics::kRotatingFrame) {
+      (void)xi;
+      return v_end;
+    } else {
+      const ApproachRules& a = rules_.rules();
+      const Vec3 vel = -a.port_axis * v_end;
+      const double alpha = dynamics_.natural_acceleration_mps2(a.port_position_m, vel).dot(-a.port_axis);
+      const double beta =
+          dynamics_.natural_acceleration_mps2(a.port_position_m + a.port_axis, vel).dot(-a.port_axis) - alpha;
+      const double W = alpha * xi + 0.5 * beta * xi * xi;
+      return std::sqrt(std::fmax(v_end * v_end - 2.0 * W, 0.01 * v_end * v_end));
+    }
+  }
+
+  int decline(int reason, int phase, int pieces, const State& at) noexcept {
+    report_ = Report{reason, phase, pieces, at};
     return 0;
   }
 
   //! Aim point: `target`, or a point beside the keep-out sphere when the line to it passes close.
-  Vec3 detour(const Vec3& r, const Vec3& target) const noexcept {
+  Vec3 detour(const Vec3& r, const Vec3& target, bool avoid_ball) const noexcept {
     const ApproachRules& a = rules_.rules();
     if (!a.keep_out.enabled) return target;
     const Vec3 c = a.keep_out.center_m;
@@ -189,15 +232,24 @@ class ApproachConnector {
     if (!(L2 > 0.0)) return target;
     const double t = std::fmin(1.0, std::fmax(0.0, (c - r).dot(d) / L2));
     const Vec3 closest = r + t * d;
-    if ((closest - c).norm() >= R + 10.0) return target;
-    // Blocked: aim 40 deg further round a circle of radius R + 15 m (or the current distance, if
-    // larger) in the plane of the chaser, the centre and the target, toward the target.
+    bool blocked = (closest - c).norm() < R + 10.0;
+    if (a.cone.enabled && avoid_ball && !blocked) {  // nor through the cone's range ball around the port
+      const Vec3 pp = a.port_position_m;
+      const double tp = std::fmin(1.0, std::fmax(0.0, (pp - r).dot(d) / L2));
+      blocked = (r + tp * d - pp).norm() < a.cone.range_m + 2.0;
+    }
+    if (!blocked) return target;
+    // Blocked: aim 25 deg further round a circle about the centre (at least the current
+    // distance) in the plane of the chaser, the centre and the target, toward the target.
     const Vec3 u1 = (r - c).normalized();
     Vec3 u2 = (target - c) - (target - c).dot(u1) * u1;
     if (u2.norm() < 1e-6) u2 = u1.unitOrthogonal();
     u2.normalize();
-    const double rad = std::fmax(R + 15.0, (r - c).norm());
-    const double phi = 40.0 * 3.14159265358979323846 / 180.0;
+    // Outside the sphere and outside the cone's range ball around the port (its far side is
+    // |p - c| + range_m from the centre), where the cone rule would apply.
+    double rad = std::fmax(R + 15.0, (r - c).norm());
+    if (a.cone.enabled) rad = std::fmax(rad, (a.port_position_m - c).norm() + a.cone.range_m + 4.0);
+    const double phi = 25.0 * 3.14159265358979323846 / 180.0;
     return c + rad * (std::cos(phi) * u1 + std::sin(phi) * u2);
   }
 
@@ -207,8 +259,14 @@ class ApproachConnector {
     const Vec3 r = x.segment<3>(kPos), v = x.segment<3>(kVel);
     const Quat q = x.segment<4>(kQuat);
     Vec3 acc = (vcmd - v) / opt_.tau_s;
-    if constexpr (Dynamics::kRotatingFrame) acc -= dynamics_.natural_acceleration_mps2(r, v);
     const ApproachRules& a = rules_.rules();
+    if constexpr (Dynamics::kRotatingFrame) {
+      Vec3 nat = dynamics_.natural_acceleration_mps2(r, v);
+      // In the plume zone the axial natural acceleration is not cancelled: the coast profile
+      // (coast_speed) counts on it.
+      if (!brake_ok) nat -= nat.dot(a.port_axis) * a.port_axis;
+      acc -= nat;
+    }
     if (!brake_ok) {
       // Never push away from the port along the axis (that thruster exhausts at the port).
       const double along = acc.dot(a.port_axis);
@@ -254,6 +312,7 @@ class ApproachConnector {
   ApproachConstraints rules_{};
   ApproachGuidanceOptions opt_{};
   int attempts_ = 0;
+  Report report_{};
 };
 
 }  // namespace sbmpo::spacecraft
