@@ -100,3 +100,12 @@ endif()
 if(SBMPO_HAVE_RENDEZVOUS)
   sbmpo_bench_exe(search_alone SOURCES search_alone.cpp LIBS sbmpo::fcl)
 endif()
+
+# ---- the docking-approach family (issue 12), a short run: 4 random V-bar / R-bar scenarios ----
+#   full run: /usr/bin/python3 bench/approach_family.py --cli build/src/sbmpo-plan --out build/bench/approach_family -n 30
+if(TARGET sbmpo-plan)
+  add_test(NAME bench_approach_family_quick
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/approach_family.py --cli $<TARGET_FILE:sbmpo-plan>
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/approach-family-quick -n 4 --require-solved 4)
+  set_tests_properties(bench_approach_family_quick PROPERTIES LABELS bench TIMEOUT 600)
+endif()

@@ -16,7 +16,8 @@ goal velocity kept) are planned too, and their plans are checked by the verifier
 constrained scenario: the fraction that would break each rule.
 
 Usage: /usr/bin/python3 bench/approach_family.py --cli build/src/sbmpo-plan --out build/bench/approach_family [-n 30] [--seed 1]
-Writes OUT/results.md (the table) and OUT/results.json; exit 0 always unless usage errors.
+Writes OUT/results.md (the table) and OUT/results.json. Exit 0, or 1 when fewer than
+--require-solved scenarios were solved and verified.
 """
 import argparse
 import json
@@ -82,6 +83,8 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("-n", type=int, default=30)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--require-solved", type=int, default=0,
+                    help="exit 1 when fewer scenarios are solved and verified (for ctest)")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     rng = random.Random(a.seed)
@@ -166,6 +169,9 @@ def main():
     with open(os.path.join(a.out, "results.json"), "w") as f:
         json.dump(rows, f, indent=1)
     print(text)
+    if len(solved) < a.require_solved:
+        print("FAILED: %d solved and verified, %d required" % (len(solved), a.require_solved))
+        return 1
     return 0
 
 

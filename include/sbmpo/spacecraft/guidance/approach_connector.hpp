@@ -45,7 +45,7 @@
 namespace sbmpo::spacecraft {
 
 struct ApproachGuidanceOptions {
-  double piece_s = 10.0;        //!< duration of each piece in the corridor (twice this outside), s
+  double piece_s = 10.0;        //!< duration of each piece in the corridor (3 x this outside), s
   double tau_s = 20.0;          //!< velocity-tracking time constant, s
   double cruise_mps = 0.5;      //!< largest commanded speed, m/s
   double attitude_bandwidth_radps = 0.05;  //!< PD natural frequency of the attitude hold, rad/s
@@ -125,7 +125,7 @@ class ApproachConnector {
       if (phase <= 1 && rules_.in_corridor(r) && lat.norm() < 0.5 * xi * tan_half) phase = 2;
       Vec3 vcmd;
       bool brake_ok = true;
-      double hk = phase == 2 ? opt_.piece_s : 2.0 * opt_.piece_s;
+      double hk = phase == 2 ? opt_.piece_s : 3.0 * opt_.piece_s;
       bool last = false;
       if (phase == 2) {
         // The descent: axial speed profile, lateral damping toward the axis.
@@ -173,20 +173,33 @@ class ApproachConnector {
       Control c = Control::Zero();
       State next;
       bool found = false;
-      double scale = 1.0;
-      for (int rung = 0; rung < 14; ++rung, scale *= 0.7) {
-        c = command(x, vcmd * scale, brake_ok);
-        if (last) c.segment<3>(kThrust).setZero();
-        next = model_.step(x, c, hk);
-        if (!next.allFinite()) return decline(3, phase, k, x);
-        if (rules_.first_violation(next) != ApproachRule::None) continue;
-        if (phase != 2) {
-          State want = next;
-          want.segment<3>(kVel) = vcmd * scale;
-          if (rules_.first_violation(want) != ApproachRule::None) continue;
+      // Outside the corridor, when no speed along the command is acceptable (e.g. near the
+      // H-bar, where a chaser at rest falls through the target within a quarter orbit), a
+      // sideways drift of 0.015 m/s across the axis is tried too: its in-plane CW motion
+      // carries the drift past the sphere.
+      Vec3 e1 = Vec3::UnitX() - ax.x() * ax;
+      if (e1.norm() < 0.5) e1 = Vec3::UnitY() - ax.y() * ax;
+      e1.normalize();
+      const Vec3 e2 = ax.cross(e1);
+      const Vec3 adds[5] = {Vec3::Zero(), 0.015 * e1, -0.015 * e1, 0.015 * e2, -0.015 * e2};
+      const int n_adds = phase == 2 ? 1 : 5;
+      for (int ad = 0; ad < n_adds && !found; ++ad) {
+        double scale = 1.0;
+        for (int rung = 0; rung < 14; ++rung, scale *= 0.7) {
+          const Vec3 want_v = vcmd * scale + adds[ad];
+          c = command(x, want_v, brake_ok);
+          if (last) c.segment<3>(kThrust).setZero();
+          next = model_.step(x, c, hk);
+          if (!next.allFinite()) return decline(3, phase, k, x);
+          if (rules_.first_violation(next) != ApproachRule::None) continue;
+          if (phase != 2) {
+            State want = next;
+            want.segment<3>(kVel) = want_v;
+            if (rules_.first_violation(want) != ApproachRule::None) continue;
+          }
+          found = true;
+          break;
         }
-        found = true;
-        break;
       }
       if (!found) return decline(1, phase, k, x);
       u[k] = c;
@@ -212,7 +225,7 @@ class ApproachConnector {
       const double beta =
           dynamics_.natural_acceleration_mps2(a.port_position_m + a.port_axis, vel).dot(-a.port_axis) - alpha;
       const double W = alpha * xi + 0.5 * beta * xi * xi;
-      return std::sqrt(std::fmax(v_end * v_end - 2.0 * W, 0.01 * v_end * v_end));
+      return std::sqrt(std::fmax(v_end * v_end - 2.0 * W, 0.25 * v_end * v_end));
     }
   }
 
@@ -258,7 +271,8 @@ class ApproachConnector {
   Control command(const State& x, const Vec3& vcmd, bool brake_ok) const noexcept {
     const Vec3 r = x.segment<3>(kPos), v = x.segment<3>(kVel);
     const Quat q = x.segment<4>(kQuat);
-    Vec3 acc = (vcmd - v) / opt_.tau_s;
+    // Outside the plume zone's pieces (3 x piece_s long) the tracking is slower, for stability.
+    Vec3 acc = (vcmd - v) / (brake_ok ? std::fmax(opt_.tau_s, 1.5 * opt_.piece_s) : opt_.tau_s);
     const ApproachRules& a = rules_.rules();
     if constexpr (Dynamics::kRotatingFrame) {
       Vec3 nat = dynamics_.natural_acceleration_mps2(r, v);
