@@ -7,6 +7,7 @@ start:
 goal:
   position: [0.0, -2.0, 0.0]
   velocity: [0.0, 0.02, 0.0]
+  tolerance: {position: 0.1, velocity: 0.01, attitude_deg: 2.0, angular_velocity_deg_s: 0.5}
 obstacles:
   - box: {center: [0.0, 0.0, 0.0], size: [3.0, 2.8, 3.0], target: true}
 approach:

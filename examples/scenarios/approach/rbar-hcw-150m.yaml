@@ -7,6 +7,7 @@ start:
 goal:
   position: [-2.0, 0.0, 0.0]
   velocity: [0.02, 0.0, 0.0]
+  tolerance: {position: 0.1, velocity: 0.01, attitude_deg: 2.0, angular_velocity_deg_s: 0.5}
 obstacles:
   # the target's body: its -x face is 0.1 m from the docked chaser's box
   - box: {center: [0.0, 0.0, 0.0], size: [2.8, 3.0, 3.0], target: true}

@@ -9,6 +9,7 @@ start:
 goal:
   position: [0.0, -8.6, 0.0]
   velocity: [0.0, 0.02, 0.0]
+  tolerance: {position: 0.1, velocity: 0.01, attitude_deg: 2.0, angular_velocity_deg_s: 0.5}
 obstacles:
   - box: {center: [0.0, 0.0, 0.0], size: [4.0, 6.0, 4.0], target: true}                 # core
   - cylinder: {center: [0.0, -5.5, 0.0], radius: 1.2, length: 5.0, attitude_euler_deg: [0.0, 0.0, 90.0], target: true}  # node along y, -y end at y = -8

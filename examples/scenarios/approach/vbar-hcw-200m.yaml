@@ -8,6 +8,7 @@ start:
 goal:
   position: [0.0, -2.0, 0.0]
   velocity: [0.0, 0.02, 0.0]
+  tolerance: {position: 0.1, velocity: 0.01, attitude_deg: 2.0, angular_velocity_deg_s: 0.5}
 obstacles:
   # the target's body: a 3 x 2.8 x 3 m box; its -y face is 0.1 m from the docked chaser's box
   - box: {center: [0.0, 0.0, 0.0], size: [3.0, 2.8, 3.0], target: true}
