@@ -3,7 +3,8 @@
 
 N random approach scenarios under HCW at 400 km: the target a 1.4 m sphere at the origin
 (flagged as the target's body), a port 2 m out along one of +-x (R-bar), +-y (V-bar), +-z
-(H-bar) (cycled), a cone of 8-15 deg and 30 m, closing speed 0.01/m with a 0.03 m/s floor,
+(H-bar) (cycled), the docking tolerance of the shipped scenarios (0.1 m, 0.01 m/s, 2 deg,
+0.5 deg/s) around a 0.02 m/s contact velocity, a cone of 8-15 deg and 30 m, closing speed 0.01/m with a 0.03 m/s floor,
 a 20 m keep-out sphere, a 20 m / 30 deg plume rule, 1800 s passive safety; the start at rest
 100-300 m from the target in a uniformly random direction. A start that breaks a rule itself
 (sbmpo-plan exits 2, e.g. an H-bar point at rest drifts through the target) is redrawn and
@@ -43,7 +44,8 @@ def scenario_text(name, start, axis, half_deg, constrained):
     lines = ["name: %s" % name,
              "dynamics: {model: hcw, orbit_altitude_km: 400}",
              "start: {position: [%.6f, %.6f, %.6f]}" % tuple(start),
-             "goal: {position: [%g, %g, %g], velocity: [%g, %g, %g]}" % (tuple(port) + tuple(vel))]
+             "goal: {position: [%g, %g, %g], velocity: [%g, %g, %g]," % (tuple(port) + tuple(vel)),
+             "       tolerance: {position: 0.1, velocity: 0.01, attitude_deg: 2.0, angular_velocity_deg_s: 0.5}}"]
     if constrained:
         lines += ["obstacles:",
                   "  - sphere: {center: [0, 0, 0], radius: 1.4, target: true}",

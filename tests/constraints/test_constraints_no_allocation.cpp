@@ -300,15 +300,23 @@ TEST(NoAllocationApproach, ChecksAndWholePlans) {
     EXPECT_GT(valid, 0);
     EXPECT_LT(valid, 5 * static_cast<int>(xs.size())) << "some checks must fail";
 
-    sc::ProblemPlanner<Env> planner;
-    ASSERT_FALSE(planner.configure(p, env));
-    for (int round = 0; round < 2; ++round) {
-      Counting c2;
-      const auto& r = planner.plan();
-      na = c2.stop();
-      if (na) print_first_site();
-      EXPECT_EQ(na, 0) << "n = " << n << ", round " << round;
-      EXPECT_GT(r.nodes + r.connect_attempts, 10);
+    // With the guided connection (it solves from the root) and without it (the search alone).
+    for (bool connect : {true, false}) {
+      p.planner.analytic_connection = connect;
+      sc::ProblemPlanner<Env> planner;
+      ASSERT_FALSE(planner.configure(p, env));
+      for (int round = 0; round < 2; ++round) {
+        Counting c2;
+        const auto& r = planner.plan();
+        na = c2.stop();
+        if (na) print_first_site();
+        EXPECT_EQ(na, 0) << "n = " << n << ", connection " << connect << ", round " << round;
+        if (connect) {
+          EXPECT_TRUE(r.solved()) << "n = " << n;
+        } else {
+          EXPECT_GT(r.nodes, 50) << "the search must do real work";
+        }
+      }
     }
   }
 }
