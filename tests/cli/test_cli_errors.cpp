@@ -75,6 +75,28 @@ std::vector<Case> cases() {
        "scenario.yaml: start.attitude_quaternion: expected a list of 4 numbers, got 3 elements"},
       {"wrong_length_inertia", sg + "spacecraft:\n  inertia: [1, 2, 3, 4]\n",
        "scenario.yaml: spacecraft.inertia: expected 3 principal moments or a 3x3 list of lists, got 4 elements"},
+      // A start that breaks a docking-approach rule (issue 12): the rule's key and by how much.
+      {"approach_start_in_keep_out",
+       "start:\n  position: [5, 5, 5]\ngoal:\n  position: [0, -2, 0]\napproach:\n  port: {position: [0, -2, 0], "
+       "axis: [0, -1, 0]}\n  keep_out_sphere: {center: [0, 0, 0], radius_m: 20}\n",
+       "scenario.yaml: approach.keep_out_sphere: the start is inside the keep-out sphere outside the corridor (by "
+       "11.3397 m)"},
+      {"approach_start_outside_cone",
+       "start:\n  position: [3, -12, 0]\ngoal:\n  position: [0, -2, 0]\napproach:\n  port: {position: [0, -2, 0], "
+       "axis: [0, -1, 0]}\n  cone: {half_angle_deg: 10, range_m: 30}\n",
+       "scenario.yaml: approach.cone: the start is within cone.range_m of the port but outside the cone (by 6.69924 "
+       "deg)"},
+      {"approach_start_too_fast",
+       "start:\n  position: [0, -12, 0]\n  velocity: [0, 0.5, 0]\ngoal:\n  position: [0, -2, 0]\napproach:\n  port: "
+       "{position: [0, -2, 0], axis: [0, -1, 0]}\n  closing_speed: {per_m: 0.01, floor_mps: 0.03}\n",
+       "scenario.yaml: approach.closing_speed: the start closes on the port faster than the closing-speed limit (by "
+       "0.4 m/s)"},
+      {"approach_start_not_passively_safe",
+       "start:\n  position: [0, 0, 60]\ngoal:\n  position: [0, -2, 0]\ndynamics: {model: hcw, orbit_altitude_km: "
+       "400}\napproach:\n  port: {position: [0, -2, 0], axis: [0, -1, 0]}\n  keep_out_sphere: {center: [0, 0, 0], "
+       "radius_m: 20}\n  passive_safety: {horizon_s: 1800}\n",
+       "scenario.yaml: approach.passive_safety: free drift from the start enters the keep-out sphere within horizon_s "
+       "(by 20 m)"},
       {"nan", "start:\n  position: [1, .nan, 3]\ngoal:\n  position: [0, 0, 0]\n",
        "scenario.yaml: start.position[1]: must be a finite number, got .nan"},
       {"inf", "start:\n  position: [1, 2, 3]\n  velocity: [-.inf, 0, 0]\ngoal:\n  position: [0, 0, 0]\n",
