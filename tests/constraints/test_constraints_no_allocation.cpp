@@ -257,9 +257,16 @@ TEST(NoAllocationApproach, ChecksAndWholePlans) {
     sc::Problem p;
     p.start = sc::paper_start_state();
     p.start.segment<3>(sc::kPos) = Vector3d(40.0, -60.0, 10.0);
-    p.goal = sc::paper_goal(sc::standard_tolerance());
-    p.goal.position_m = Vector3d(0.0, -40.0, 0.0);
-    p.obstacles = clutter(0);
+    p.goal = sc::paper_goal(sc::docking_tolerance());  // docked at the port, at the contact velocity
+    p.goal.tolerance.attitude_rad = 0.035;
+    p.goal.tolerance.angular_velocity_radps = 0.0087;
+    p.goal.position_m = Vector3d(0.0, -2.0, 0.0);
+    p.goal.velocity_mps = Vector3d(0.0, 0.02, 0.0);
+    sc::Obstacle target = sphere(Vector3d::Zero(), 1.4);
+    target.target_body = true;
+    p.obstacles = clutter(0);  // the paper's spheres, and the target's body
+    for (auto& o : p.obstacles) std::get<sc::obstacles::Sphere>(o.shape).center_m += Vector3d(0.0, 0.0, 80.0);
+    p.obstacles.push_back(target);
     p.approach = approach_rules();
     if (n > 0.0) {
       p.dynamics.model = sc::DynamicsChoice::Model::Hcw;
