@@ -14,5 +14,5 @@ target_compile_definitions(sbmpo-plan PRIVATE
 sbmpo_set_warnings(sbmpo-plan)
 
 install(TARGETS sbmpo-plan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_trajectory.py
+install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_trajectory.py ${PROJECT_SOURCE_DIR}/scripts/plot_closed_loop.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/sbmpo/scripts)

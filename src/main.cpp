@@ -19,7 +19,10 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cerrno>
+#include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <mutex>
 #include <new>
@@ -41,6 +44,7 @@
 #include "sbmpo/io/summary_json.hpp"
 #include "sbmpo/io/text.hpp"
 #include "sbmpo/io/trajectory_csv.hpp"
+#include "sbmpo/spacecraft/closed_loop.hpp"
 #include "sbmpo/spacecraft/problem_planner.hpp"
 #include "sbmpo/spacecraft/rendezvous.hpp"
 #include "sbmpo/version.hpp"
@@ -61,6 +65,8 @@ const char* const kUsage =
     "                  [--partial] [--quiet] [--seed N]\n"
     "       sbmpo-plan batch SCENARIO.yaml... [--jobs N] [--shard K/N] [--out results.csv]\n"
     "                  [--quiet] [--seed N]\n"
+    "       sbmpo-plan SCENARIO.yaml --closed-loop --out DIR [--open-loop] [--jobs N] [--shard K/N]\n"
+    "                  [--run N] [--quiet] [--seed N]\n"
     "       sbmpo-plan --help | --version\n";
 
 const char* const kFooter = R"(
@@ -182,7 +188,7 @@ std::vector<std::string> notes_for(const io::LoadedScenario& s) {
   std::vector<std::string> notes;
   if (s.problem.approach.enabled)
     notes.push_back(s.file + ": approach: parsed and validated, but this planner version does not enforce the rules");
-  if (s.closed_loop) notes.push_back(s.file + ": closed_loop: parsed and validated; the closed-loop simulator is not part of this version");
+  if (s.closed_loop) notes.push_back(s.file + ": closed_loop: this plans once; 'sbmpo-plan SCENARIO.yaml --closed-loop --out DIR' runs the campaign");
   return notes;
 }
 
@@ -563,6 +569,396 @@ int run_batch(const BatchArgs& a) {
   return sink.all_solved() ? kExitSolved : kExitNoSolution;
 }
 
+// ---- closed loop -------------------------------------------------------------------------------
+
+struct ClosedLoopArgs {
+  std::string scenario, out_dir;
+  int jobs = 1, shard_k = 0, shard_n = 1;
+  bool open_loop = false, quiet = false;
+  std::optional<int> run_index;
+  std::optional<std::uint64_t> seed;
+};
+
+//! A file-name-safe form of the scenario's name: [A-Za-z0-9._-], others '_', never empty or a dot name.
+std::string file_stem(const std::string& name) {
+  std::string s;
+  for (char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+                    c == '_' || c == '-';
+    s += ok ? c : '_';
+    if (s.size() >= 100) break;
+  }
+  if (s.empty() || s[0] == '.') s = "scenario" + s;
+  return s;
+}
+
+//! `dir` exists as a directory, or is created (one level). "" or the reason.
+std::string ensure_dir(const std::string& dir) {
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) == 0) return S_ISDIR(st.st_mode) ? "" : "'" + dir + "' exists and is not a directory";
+  if (::mkdir(dir.c_str(), 0777) != 0)
+    return "cannot create the directory '" + dir + "': " + std::string(std::strerror(errno));
+  return "";
+}
+
+sc::Dispersions to_library(const io::ClosedLoopSettings::Dispersions& d) {
+  constexpr double deg = 3.14159265358979323846 / 180.0;
+  sc::Dispersions o;
+  o.start_position_m = d.start_position_m;
+  o.start_velocity_mps = d.start_velocity_mps;
+  o.start_attitude_rad = d.start_attitude_deg * deg;
+  o.start_angular_velocity_radps = d.start_angular_velocity_deg_s * deg;
+  o.navigation_position_m = d.navigation_position_m;
+  o.navigation_velocity_mps = d.navigation_velocity_mps;
+  o.navigation_attitude_rad = d.navigation_attitude_deg * deg;
+  o.navigation_angular_velocity_radps = d.navigation_angular_velocity_deg_s * deg;
+  o.thrust_scale = d.thrust_scale;
+  o.thrust_misalignment_rad = d.thrust_misalignment_deg * deg;
+  o.torque_scale = d.torque_scale;
+  return o;
+}
+
+const char* const kRunHeaderExtra = ",cmd_ux,cmd_uy,cmd_uz,cmd_taux,cmd_tauy,cmd_tauz";
+
+//! The executed truth of one run: the plan CSV's columns with the APPLIED controls in
+//! ux..tauz (what the truth was integrated with), then the commanded ones.
+std::string run_csv_text(const sc::RunOutcome& r) {
+  std::string text = std::string(io::kTrajectoryHeader) + kRunHeaderExtra + "\n";
+  for (std::size_t i = 0; i < r.states.size(); ++i) {
+    text += io::g17(r.times_s[i]);
+    for (int k = 0; k < 13; ++k) text += ',' + io::g17(r.states[i][k]);
+    for (int k = 0; k < 6; ++k) text += ',' + io::g17(r.applied[i][k]);
+    for (int k = 0; k < 6; ++k) text += ',' + io::g17(r.commanded[i][k]);
+    text += '\n';
+  }
+  return text;
+}
+
+const char* const kRunsHeader =
+    "run,seed,success,in_goal,collision_free,duration_s,delta_v_mps,final_position_error_m,"
+    "final_velocity_error_mps,final_attitude_error_deg,final_angular_velocity_error_deg_s,replans,"
+    "replans_unsolved,replan_latency_median_s,replan_latency_max_s,min_clearance_m,"
+    "thrust_scale_x,thrust_scale_y,thrust_scale_z,misalignment_deg,torque_scale_x,torque_scale_y,torque_scale_z\n";
+
+std::string runs_csv_row(const sc::RunOutcome& r) {
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  const auto g = [](double v) { return std::isfinite(v) ? csv_num(v) : std::string(); };
+  const sc::Spread lat = sc::spread(r.replan_latency_s);
+  const double mis = 2.0 * std::acos(std::min(1.0, std::fabs(r.draws.thrust_misalignment[0]))) * kDeg;
+  std::string row = std::to_string(r.index) + ',' + std::to_string(r.seed) + ',' + (r.success ? "1" : "0") + ',' +
+                    (r.in_goal ? "1" : "0") + ',' + (r.collision_free ? "1" : "0") + ',' + g(r.duration_s) + ',' +
+                    g(r.delta_v_mps) + ',' + g(r.final_errors.position_m) + ',' + g(r.final_errors.velocity_mps) +
+                    ',' + g(r.final_errors.attitude_rad * kDeg) + ',' +
+                    g(r.final_errors.angular_velocity_radps * kDeg) + ',' + std::to_string(r.replans) + ',' +
+                    std::to_string(r.replans_unsolved) + ',' + g(lat.p50) + ',' + g(lat.max) + ',' +
+                    g(r.min_clearance_m);
+  for (int k = 0; k < 3; ++k) row += ',' + g(r.draws.thrust_scale[k]);
+  row += ',' + g(mis);
+  for (int k = 0; k < 3; ++k) row += ',' + g(r.draws.torque_scale[k]);
+  return row + '\n';
+}
+
+io::Json spread_json(const sc::Spread& s, double scale, bool p99) {
+  io::Json j;
+  j["median"] = s.p50 * scale;
+  if (p99) j["p99"] = s.p99 * scale;
+  else j["p95"] = s.p95 * scale;
+  j["max"] = s.max * scale;
+  return j;
+}
+
+int run_closed_loop(const ClosedLoopArgs& a) {
+  const Clock::time_point start = Clock::now();
+  if (a.out_dir.empty()) usage_error("--closed-loop needs --out DIR (the folder of the campaign's outputs)");
+  if (a.out_dir == "-") usage_error("--closed-loop writes several files: --out must be a directory, not '-'");
+  io::LoadedScenario s;
+  try {
+    s = io::read_scenario(a.scenario);
+  } catch (const io::ScenarioError& e) {
+    say(e.what());
+    return kExitInvalid;
+  }
+  if (!s.closed_loop) {
+    say(s.file + ": closed_loop: missing: --closed-loop needs a closed_loop block in the scenario "
+                 "(runs, seed, replan_every_s, dispersions)");
+    return kExitInvalid;
+  }
+  const io::ClosedLoopSettings cl = *s.closed_loop;
+  if (a.run_index && *a.run_index >= cl.runs) {
+    say(s.file + ": closed_loop.runs: --run " + std::to_string(*a.run_index) + " is beyond the campaign's " +
+        std::to_string(cl.runs) + " runs (0 .. " + std::to_string(cl.runs - 1) + ")");
+    return kExitInvalid;
+  }
+  if (a.seed) s.problem.planner.seed = *a.seed;
+
+  // Outputs, checked before anything is planned.
+  if (const std::string e = ensure_dir(a.out_dir); !e.empty()) {
+    say("sbmpo-plan: --out: " + e);
+    return kExitInvalid;
+  }
+  const std::string stem = file_stem(s.problem.name);
+  const std::string base = a.out_dir + "/" + stem;
+  io::OutputTarget t_json, t_runs, t_png;
+  std::vector<std::pair<io::RunFile, const io::OutputTarget*>> outputs;
+  const auto prepare = [&](const std::string& path, io::OutputTarget& t) {
+    const std::string err = io::prepare_output(path, t);
+    if (!err.empty()) {
+      say("sbmpo-plan: " + err);
+      std::exit(kExitInvalid);
+    }
+    outputs.push_back({{"--out", path, ""}, &t});
+  };
+  prepare(base + ".closed_loop.json", t_json);
+  prepare(base + ".runs.csv", t_runs);
+  prepare(base + ".closed_loop.png", t_png);
+  std::vector<std::pair<io::RunFile, io::FileId>> inputs = {{{"the scenario", a.scenario, ""}, input_id(a.scenario)}};
+  if (const std::string clash = io::find_clash(outputs, inputs); !clash.empty()) usage_error(clash);
+  if (const std::string clash = io::find_clash(outputs, mesh_inputs(s)); !clash.empty()) usage_error(clash);
+  if (const std::string e = ensure_dir(base); !e.empty()) {
+    say("sbmpo-plan: --out: " + e);
+    return kExitInvalid;
+  }
+
+  // The nominal plan, from the undispersed start.
+  const sc::Problem problem = s.problem;  // before plan_scenario charges the load time
+  Planner nominal_planner;
+  ProgressLine progress(!a.quiet && ::isatty(2));
+  const PlanRun nominal_run = plan_scenario(nominal_planner, s, start, &progress);
+  if (nominal_run.kind != PlanRun::Kind::Planned) {
+    say(nominal_run.kind == PlanRun::Kind::OutOfMemory ? "sbmpo-plan: " + nominal_run.error : nominal_run.error);
+    return kExitInvalid;
+  }
+  if (!nominal_run.summary.solved) {
+    say(s.file + ": no nominal plan within the limits (" + nominal_run.summary.status +
+        "): the campaign needs a plan to fly");
+    return kExitNoSolution;
+  }
+  const Planner::ResultType nominal = *nominal_run.result;  // a copy: workers share it
+  const double nominal_dv = nominal_run.summary.metrics.delta_v_mps;
+
+  // The truth checker: the problem's environment with a zero margin (touching is failing).
+  sc::Problem truth_problem = problem;
+  truth_problem.planner.clearance_m = 0.0;
+  truth_problem.planner.imminent_collision = false;
+  sbmpo::app::Environment truth_env;
+  if (const sc::ProblemError e = sbmpo::app::build_environment(truth_problem, truth_env)) {
+    say(io::ScenarioError::format(s.file, e.field, e.message));
+    return kExitInvalid;
+  }
+  // The replanning planners: the problem's settings, the replan budget as their budget.
+  sc::Problem replan_problem = problem;
+  replan_problem.planner.time_budget_s = cl.replan_budget_s;
+  replan_problem.goal.tolerance.position_m *= cl.replan_goal_scale;
+  replan_problem.goal.tolerance.velocity_mps *= cl.replan_goal_scale;
+  replan_problem.goal.tolerance.attitude_rad *= cl.replan_goal_scale;
+  replan_problem.goal.tolerance.angular_velocity_radps *= cl.replan_goal_scale;
+
+  sc::ClosedLoopOptions opt;
+  opt.dispersions = to_library(cl.dispersions);
+  opt.replan = !a.open_loop;
+  opt.replan_every_s = cl.replan_every_s;
+  opt.replan_budget_s = cl.replan_budget_s;
+
+  std::vector<int> mine;
+  if (a.run_index) mine.push_back(*a.run_index);
+  else
+    for (int k = a.shard_k; k < cl.runs; k += a.shard_n) mine.push_back(k);
+
+  struct Kept {
+    sc::RunOutcome outcome;                 //!< without its trajectory
+    std::vector<Eigen::Vector3d> positions; //!< subsampled truth positions, for the plot
+    std::string error;
+  };
+  std::vector<Kept> kept(mine.size());
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> done{0}, succeeded{0};
+  std::mutex write_mutex;
+  std::string first_error;
+  const bool show = !a.quiet && ::isatty(2);
+  const int width = cl.runs > 1000 ? static_cast<int>(std::to_string(cl.runs - 1).size()) : 3;
+  auto worker = [&]() {
+    Planner planner;
+    sbmpo::app::Environment env;
+    std::string setup_error;
+    if (const sc::ProblemError e = sbmpo::app::build_environment(replan_problem, env))
+      setup_error = io::ScenarioError::format(s.file, e.field, e.message);
+    else if (const sc::ProblemError e2 = planner.configure(replan_problem, std::move(env)))
+      setup_error = io::ScenarioError::format(s.file, e2.field, e2.message);
+    const auto fly = [&](auto& facade, const auto& dynamics) {
+      using Dyn = std::decay_t<decltype(dynamics)>;
+      sc::Replanner<sbmpo::app::Environment, Dyn> rp(facade);
+      for (;;) {
+        const std::size_t slot = next.fetch_add(1);
+        if (slot >= mine.size()) return;
+        const int k = mine[slot];
+        sc::RunOutcome r = sc::simulate_run(rp, nominal, problem.start, problem.spacecraft, problem.goal,
+                                            problem.planner.model, dynamics, truth_env, opt,
+                                            sc::run_seed(cl.seed, static_cast<std::uint64_t>(k)), k);
+        Kept& out = kept[slot];
+        const std::size_t stride = std::max<std::size_t>(1, r.states.size() / 400);
+        for (std::size_t i = 0; i < r.states.size(); i += stride) out.positions.push_back(r.states[i].segment<3>(sc::kPos));
+        if (!r.states.empty()) out.positions.push_back(r.states.back().segment<3>(sc::kPos));
+        const std::string text = run_csv_text(r);
+        char num[32];
+        std::snprintf(num, sizeof num, "%0*d", width, k);
+        const std::string path = base + "/run-" + num + ".csv";
+        {
+          const std::lock_guard<std::mutex> lock(write_mutex);
+          io::OutputTarget t;
+          std::string err = io::prepare_output(path, t);
+          if (err.empty()) err = io::write_output(t, text);
+          if (!err.empty() && first_error.empty()) first_error = err;
+        }
+        r.states.clear();
+        r.states.shrink_to_fit();
+        r.times_s.clear();
+        r.times_s.shrink_to_fit();
+        r.applied.clear();
+        r.applied.shrink_to_fit();
+        r.commanded.clear();
+        r.commanded.shrink_to_fit();
+        if (r.success) succeeded.fetch_add(1);
+        out.outcome = std::move(r);
+        const int d = done.fetch_add(1) + 1;
+        if (show) {
+          const std::lock_guard<std::mutex> lock(g_stderr_mutex);
+          std::fprintf(stderr, "\r\033[Ksbmpo-plan closed loop: %d/%zu runs, %d succeeded", d, mine.size(),
+                       succeeded.load());
+          std::fflush(stderr);
+        }
+      }
+    };
+    if (!setup_error.empty()) {
+      const std::lock_guard<std::mutex> lock(write_mutex);
+      if (first_error.empty()) first_error = setup_error;
+      return;
+    }
+    if (problem.dynamics.model == sc::DynamicsChoice::Model::Hcw)
+      fly(*planner.hcw(), sc::Hcw(problem.dynamics.mean_motion_radps, problem.dynamics.gravity_gradient));
+    else
+      fly(*planner.free_space(), sc::FreeSpace{});
+  };
+  const int n_threads = std::max(1, std::min<int>(a.jobs, static_cast<int>(mine.size())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n_threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  if (show) std::fputs("\r\033[K", stderr);
+  if (!first_error.empty()) {
+    say(first_error.rfind(s.file, 0) == 0 ? first_error : "sbmpo-plan: " + first_error);
+    return kExitInvalid;
+  }
+  const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+
+  std::vector<sc::RunOutcome> outcomes;
+  for (const Kept& k : kept) outcomes.push_back(k.outcome);
+  const sc::CampaignSummary sum = sc::summarize(outcomes);
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+
+  io::Json j;
+  j["scenario"] = s.file;
+  j["name"] = s.problem.name;
+  j["mode"] = a.open_loop ? "open_loop" : "closed_loop";
+  j["dynamics"] = nominal_planner.dynamics_name();
+  j["runs"] = sum.runs;
+  j["campaign_runs"] = cl.runs;
+  j["seed"] = cl.seed;
+  if (a.run_index) j["run"] = *a.run_index;
+  if (a.shard_n > 1) j["shard"] = std::to_string(a.shard_k) + "/" + std::to_string(a.shard_n);
+  j["replan_every_s"] = cl.replan_every_s;
+  j["replan_budget_s"] = cl.replan_budget_s;
+  j["replan_goal_scale"] = cl.replan_goal_scale;
+  const auto& d = cl.dispersions;
+  j["dispersions"] = {{"start_position_m", d.start_position_m},
+                      {"start_velocity_mps", d.start_velocity_mps},
+                      {"start_attitude_deg", d.start_attitude_deg},
+                      {"start_angular_velocity_deg_s", d.start_angular_velocity_deg_s},
+                      {"navigation_position_m", d.navigation_position_m},
+                      {"navigation_velocity_mps", d.navigation_velocity_mps},
+                      {"navigation_attitude_deg", d.navigation_attitude_deg},
+                      {"navigation_angular_velocity_deg_s", d.navigation_angular_velocity_deg_s},
+                      {"thrust_scale", d.thrust_scale},
+                      {"thrust_misalignment_deg", d.thrust_misalignment_deg},
+                      {"torque_scale", d.torque_scale}};
+  j["success_rate"] = sum.success_rate();
+  j["successes"] = sum.successes;
+  j["failures"] = sum.runs - sum.successes;
+  j["in_goal"] = sum.in_goal;
+  j["collisions"] = sum.collisions;
+  j["nominal_delta_v_mps"] = nominal_dv;
+  j["delta_v_mps"] = spread_json(sum.delta_v_mps, 1.0, false);
+  j["delta_v_p95_over_nominal"] = nominal_dv > 0.0 ? sum.delta_v_mps.p95 / nominal_dv : 0.0;
+  io::Json fe;
+  const auto p3 = [](const sc::Spread& sp, double scale) {
+    return io::Json{{"p50", sp.p50 * scale}, {"p95", sp.p95 * scale}, {"max", sp.max * scale}};
+  };
+  fe["position_m"] = p3(sum.position_error_m, 1.0);
+  fe["velocity_mps"] = p3(sum.velocity_error_mps, 1.0);
+  fe["attitude_deg"] = p3(sum.attitude_error_rad, kDeg);
+  fe["angular_velocity_deg_s"] = p3(sum.rate_error_radps, kDeg);
+  j["final_error"] = fe;
+  const auto& tol = problem.goal.tolerance;
+  j["goal_tolerance"] = {{"position_m", tol.position_m},
+                         {"velocity_mps", tol.velocity_mps},
+                         {"attitude_deg", tol.attitude_rad * kDeg},
+                         {"angular_velocity_deg_s", tol.angular_velocity_radps * kDeg}};
+  j["replans_per_run"] = spread_json(sum.replans_per_run, 1.0, false);
+  j["replans_unsolved"] = sum.replans_unsolved;
+  j["replan_latency_s"] = spread_json(sum.replan_latency_s, 1.0, true);
+  j["duration_s"] = spread_json(sum.duration_s, 1.0, false);
+  if (std::isfinite(sum.worst_clearance_m)) j["worst_obstacle_clearance_m"] = sum.worst_clearance_m;
+  else j["worst_obstacle_clearance_m"] = nullptr;
+  j["wall_time_s"] = wall_s;
+  j["jobs"] = n_threads;
+
+  std::string runs_text = kRunsHeader;
+  for (const sc::RunOutcome& r : outcomes) runs_text += runs_csv_row(r);
+
+  // The plot's data: the scene (obstacles, start, goal) and each run's subsampled path.
+  std::vector<std::string> mesh_paths;
+  for (const io::MeshInput& m : s.meshes) mesh_paths.push_back(m.path);
+  io::Json plot_data;
+  plot_data["scene"] = io::scene_json(problem, nominal, mesh_paths);
+  plot_data["summary"] = j;
+  io::Json runs_j = io::Json::array();
+  for (const Kept& k : kept) {
+    io::Json p = io::Json::array();
+    for (const Eigen::Vector3d& v : k.positions) p.push_back({v[0], v[1], v[2]});
+    const sc::RunOutcome& r = k.outcome;
+    runs_j.push_back({{"run", r.index},
+                      {"success", r.success},
+                      {"delta_v_mps", r.delta_v_mps},
+                      {"final_position_m", r.final_errors.position_m},
+                      {"final_velocity_mps", r.final_errors.velocity_mps},
+                      {"final_attitude_deg", r.final_errors.attitude_rad * kDeg},
+                      {"final_angular_velocity_deg_s", r.final_errors.angular_velocity_radps * kDeg},
+                      {"path", p}});
+  }
+  plot_data["runs"] = runs_j;
+  io::Json nominal_path = io::Json::array();
+  for (const sc::State& x : nominal.states) nominal_path.push_back({x[0], x[1], x[2]});
+  plot_data["nominal_path"] = nominal_path;
+
+  std::string err = io::write_output(t_runs, runs_text);
+  if (err.empty()) err = io::write_output(t_json, io::json_text(j));
+  if (err.empty())
+    err = sbmpo::app::draw_closed_loop_plot(t_png, plot_data, s.problem.name);
+  if (!err.empty()) {
+    say("sbmpo-plan: " + err);
+    return kExitInvalid;
+  }
+  const auto pct = [](double v) { return csv_num(100.0 * v); };
+  std::ostringstream os;
+  os << io::terminal_safe(s.problem.name) << ": " << (a.open_loop ? "open loop" : "closed loop") << ", "
+     << sum.successes << "/" << sum.runs << " runs succeeded (" << pct(sum.success_rate()) << " %); delta-v median "
+     << csv_num(sum.delta_v_mps.p50) << " m/s, p95 " << csv_num(sum.delta_v_mps.p95) << " m/s (nominal "
+     << csv_num(nominal_dv) << "); replan latency median " << csv_num(sum.replan_latency_s.p50 * 1e3) << " ms, p99 "
+     << csv_num(sum.replan_latency_s.p99 * 1e3) << " ms, max " << csv_num(sum.replan_latency_s.max * 1e3)
+     << " ms; " << csv_num(wall_s) << " s on " << n_threads << " thread(s); outputs in " << io::terminal_safe(a.out_dir);
+  std::cout << os.str() << std::endl;
+  return sum.successes == sum.runs ? kExitSolved : kExitNoSolution;
+}
+
 //! The first unknown option among CLI11's leftovers, with a did-you-mean from `known`.
 void reject_extras(const std::vector<std::string>& extras, const std::vector<std::string>& known,
                    const std::string& context) {
@@ -574,6 +970,18 @@ void reject_extras(const std::vector<std::string>& extras, const std::vector<std
                   (best.empty() ? std::string() : " (did you mean '" + best + "'?)"));
     }
   }
+}
+
+//! --shard K/N into k and n (usage error otherwise).
+void parse_shard(const std::string& v, int& k, int& n) {
+  const auto slash = v.find('/');
+  if (slash == std::string::npos) usage_error("--shard expects K/N, got '" + v + "'");
+  const std::string ks = v.substr(0, slash), ns = v.substr(slash + 1);
+  if (ks.empty() || ks.size() > 6 || ks.find_first_not_of("0123456789") != std::string::npos)
+    usage_error("--shard expects K/N with 0 <= K < N, got '" + v + "'");
+  n = parse_positive_int(ns, "--shard N");
+  k = static_cast<int>(std::strtol(ks.c_str(), nullptr, 10));
+  if (k >= n) usage_error("--shard expects K/N with 0 <= K < N, got '" + v + "'");
 }
 
 int run_main(int argc, char** argv) {
@@ -599,6 +1007,17 @@ int run_main(int argc, char** argv) {
   app.add_flag("--partial", single.partial, "on no solution, still write the best partial path (CSV and plot)");
   app.add_flag("--quiet", single.quiet, "no progress line or notes on stderr");
   app.add_option("--seed", seed_text, "override planner.seed")->type_name("N");
+  bool closed_loop = false, open_loop = false;
+  std::string cl_jobs_text, cl_shard_text, cl_run_text;
+  app.add_flag("--closed-loop", closed_loop,
+               "run the scenario's closed_loop Monte Carlo campaign; --out is then a directory: "
+               "NAME.closed_loop.json, NAME.runs.csv, NAME.closed_loop.png, NAME/run-NNN.csv");
+  app.add_flag("--open-loop", open_loop, "with --closed-loop: fly the nominal plan without replanning (same dispersions)");
+  app.add_option("--jobs", cl_jobs_text, "with --closed-loop: runs at a time, one planner per thread (default 1)")
+      ->type_name("N");
+  app.add_option("--shard", cl_shard_text, "with --closed-loop: take runs K, K+N, K+2N, ... (K from 0)")
+      ->type_name("K/N");
+  app.add_option("--run", cl_run_text, "with --closed-loop: reproduce run N of the campaign alone")->type_name("N");
 
   BatchArgs batch;
   std::string jobs_text, shard_text, batch_seed_text;
@@ -630,26 +1049,37 @@ int run_main(int argc, char** argv) {
     for (const std::string& e : b->remaining()) batch.files.push_back(e);
     if (!jobs_text.empty()) batch.jobs = parse_positive_int(jobs_text, "--jobs");
     if (!batch_seed_text.empty()) batch.seed = parse_seed(batch_seed_text);
-    if (!shard_text.empty()) {
-      const std::string& v = shard_text;
-      const auto slash = v.find('/');
-      if (slash == std::string::npos) usage_error("--shard expects K/N, got '" + v + "'");
-      const std::string ks = v.substr(0, slash), ns = v.substr(slash + 1);
-      if (ks.empty() || ks.size() > 6 || ks.find_first_not_of("0123456789") != std::string::npos)
-        usage_error("--shard expects K/N with 0 <= K < N, got '" + v + "'");
-      batch.shard_n = parse_positive_int(ns, "--shard N");
-      batch.shard_k = static_cast<int>(std::strtol(ks.c_str(), nullptr, 10));
-      if (batch.shard_k >= batch.shard_n) usage_error("--shard expects K/N with 0 <= K < N, got '" + v + "'");
-    }
+    if (!shard_text.empty()) parse_shard(shard_text, batch.shard_k, batch.shard_n);
     return run_batch(batch);
   }
-  reject_extras(app.remaining(), {"--out", "--summary", "--plot", "--partial", "--quiet", "--seed", "--help", "--version"}, "");
+  reject_extras(app.remaining(), {"--out", "--summary", "--plot", "--partial", "--quiet", "--seed", "--help", "--version",
+                                  "--closed-loop", "--open-loop", "--jobs", "--shard", "--run"}, "");
   const std::vector<std::string> extra = app.remaining();
   if (!extra.empty())
     usage_error("more than one scenario given ('" + single.scenario + "', '" + extra.front() +
                 "'); use 'sbmpo-plan batch' for several");
   if (single.scenario.empty()) usage_error("no scenario file given");
   if (!seed_text.empty()) single.seed = parse_seed(seed_text);
+  if (closed_loop) {
+    if (!single.summary.empty() || !single.plot.empty() || single.partial)
+      usage_error("--closed-loop writes its own outputs into --out DIR: --summary, --plot and --partial do not apply");
+    ClosedLoopArgs c;
+    c.scenario = single.scenario;
+    c.out_dir = single.out;
+    c.open_loop = open_loop;
+    c.quiet = single.quiet;
+    c.seed = single.seed;
+    if (!cl_jobs_text.empty()) c.jobs = parse_positive_int(cl_jobs_text, "--jobs");
+    if (!cl_shard_text.empty()) parse_shard(cl_shard_text, c.shard_k, c.shard_n);
+    if (!cl_run_text.empty()) {
+      if (cl_run_text.size() > 7 || cl_run_text.find_first_not_of("0123456789") != std::string::npos)
+        usage_error("--run expects a run index (0, 1, ...), got '" + cl_run_text + "'");
+      c.run_index = static_cast<int>(std::strtol(cl_run_text.c_str(), nullptr, 10));
+    }
+    return run_closed_loop(c);
+  }
+  if (open_loop || !cl_jobs_text.empty() || !cl_shard_text.empty() || !cl_run_text.empty())
+    usage_error("--open-loop, --jobs, --shard and --run go with --closed-loop (or use 'sbmpo-plan batch')");
   return run_single(single);
 }
 

@@ -104,19 +104,71 @@ bool write_whole(const std::string& path, const std::string& text) {
 
 }  // namespace
 
-std::string find_plot_script() {
+namespace {
+//! The script `file` (under scripts/): `env_var` when set, the source tree, the install prefix,
+//! or ../share/sbmpo/scripts beside the executable.
+std::string find_script(const char* env_var, const std::string& file) {
   std::vector<std::string> candidates;
-  if (const char* env = std::getenv("SBMPO_PLOT_SCRIPT")) candidates.emplace_back(env);
+  if (const char* env = std::getenv(env_var)) candidates.emplace_back(env);
 #ifdef SBMPO_SOURCE_DIR
-  candidates.emplace_back(std::string(SBMPO_SOURCE_DIR) + "/scripts/plot_trajectory.py");
+  candidates.emplace_back(std::string(SBMPO_SOURCE_DIR) + "/scripts/" + file);
 #endif
 #ifdef SBMPO_INSTALL_DATADIR
-  candidates.emplace_back(std::string(SBMPO_INSTALL_DATADIR) + "/scripts/plot_trajectory.py");
+  candidates.emplace_back(std::string(SBMPO_INSTALL_DATADIR) + "/scripts/" + file);
 #endif
-  candidates.push_back(executable_dir() + "/../share/sbmpo/scripts/plot_trajectory.py");
+  candidates.push_back(executable_dir() + "/../share/sbmpo/scripts/" + file);
   for (const std::string& c : candidates)
     if (is_regular(c)) return c;
   return {};
+}
+}  // namespace
+
+std::string find_plot_script() { return find_script("SBMPO_PLOT_SCRIPT", "plot_trajectory.py"); }
+
+std::string draw_closed_loop_plot(const io::OutputTarget& plot, const io::Json& data, const std::string& title) {
+  const std::string what = "cannot draw '" + plot.path + "': ";
+  const std::string script = find_script("SBMPO_CLOSED_LOOP_PLOT_SCRIPT", "plot_closed_loop.py");
+  if (script.empty()) return what + "scripts/plot_closed_loop.py not found (set SBMPO_CLOSED_LOOP_PLOT_SCRIPT)";
+  const char* py_env = std::getenv("SBMPO_PYTHON");
+  const std::string python = py_env ? py_env : "/usr/bin/python3";
+  std::string folder;
+  if (plot.mode == io::OutputMode::Replace) {
+    const auto slash = plot.file.find_last_of('/');
+    folder = slash == std::string::npos ? "." : slash == 0 ? "/" : plot.file.substr(0, slash);
+  } else {
+    const char* tmp = std::getenv("TMPDIR");
+    folder = tmp && *tmp ? tmp : "/tmp";
+  }
+  io::ScratchFile data_file, image;
+  std::string err = data_file.create(folder);
+  if (!err.empty()) return what + err;
+  if (!write_whole(data_file.path(), io::json_text(data)))
+    return what + "cannot write its input file in '" + folder + "'";
+  io::OutputWriter out;
+  std::string image_path;
+  if (plot.mode == io::OutputMode::Replace) {
+    err = out.open(plot);
+    if (!err.empty()) return err;
+    image_path = out.temp_path();
+  } else {
+    err = image.create(folder);
+    if (!err.empty()) return what + err;
+    image_path = image.path();
+  }
+  std::string child_err;
+  const int rc = run_captured({python, script, "--data", data_file.path(), "--out", image_path, "--title", title},
+                              child_err);
+  if (rc != 0) {
+    std::string line = last_line(child_err);
+    if (rc < 0) return what + "cannot start " + python + (line.empty() ? "" : ": " + line);
+    return what + "plot_closed_loop.py failed (exit status " + std::to_string(rc) + ")" +
+           (line.empty() ? std::string() : ": " + line);
+  }
+  if (plot.mode == io::OutputMode::Replace) return out.commit();
+  std::string bytes;
+  err = io::read_capped(image_path, std::size_t{1} << 30, io::InputKind::RegularFile, bytes);
+  if (!err.empty()) return what + "cannot read the drawn image: " + err;
+  return io::write_output(plot, bytes);
 }
 
 std::string draw_plot(const io::OutputTarget& plot, const std::string& csv_text, const io::Json& scene,

@@ -22,4 +22,11 @@ std::string find_plot_script();
 std::string draw_plot(const io::OutputTarget& plot, const std::string& csv_text, const io::Json& scene,
                       const std::string& title);
 
+
+
+//! --closed-loop: scripts/plot_closed_loop.py draws `data` (scene, summary, runs with their
+//! subsampled paths and final errors) into `plot`: the fan of executed trajectories with the
+//! obstacles, the final errors against the tolerance box, the delta-v histogram. "" or one line.
+std::string draw_closed_loop_plot(const io::OutputTarget& plot, const io::Json& data, const std::string& title);
+
 }  // namespace sbmpo::app

@@ -2,7 +2,8 @@
 //! @file closed_loop.hpp
 //! The `closed_loop:` block of a scenario: the Monte Carlo closed-loop campaign that replans along
 //! the way under dispersed initial conditions, navigation errors and actuator errors. Parsed and
-//! validated now; the simulator that flies it comes later. Every dispersion is a 1-sigma value
+//! validated here; the simulator that flies it is the library's spacecraft/closed_loop.hpp
+//! (`sbmpo-plan SCENARIO.yaml --closed-loop --out DIR`). Every dispersion is a 1-sigma value
 //! of a zero-mean Gaussian, per axis, in the unit its name gives; 0 turns it off.
 
 #include <cmath>
@@ -15,6 +16,11 @@ struct ClosedLoopSettings {
   int runs = 100;                 //!< Monte Carlo runs
   std::uint64_t seed = 1;         //!< seed of the dispersions
   double replan_every_s = 60.0;   //!< replanning period along the flown trajectory, s
+  double replan_budget_s = 0.05;  //!< wall-clock budget of one replan, s (the latency bound)
+  //! The replans aim at the goal tolerances times this (0, 1]: a guidance margin, so that the
+  //! open-loop stretch after the last replan ends inside the full tolerance. Success is judged
+  //! on the full tolerance.
+  double replan_goal_scale = 0.5;
   struct Dispersions {
     double start_position_m = 0.0;               //!< target frame
     double start_velocity_mps = 0.0;             //!< target frame
@@ -33,6 +39,8 @@ struct ClosedLoopSettings {
   const char* validate() const noexcept {
     if (runs < 1 || runs > 1000000) return "runs";
     if (!(replan_every_s > 0.0) || !(replan_every_s <= 1e5)) return "replan_every_s";
+    if (!(replan_budget_s > 0.0) || !(replan_budget_s <= 1e3)) return "replan_budget_s";
+    if (!(replan_goal_scale > 0.0) || !(replan_goal_scale <= 1.0)) return "replan_goal_scale";
     const Dispersions& d = dispersions;
     struct Item {
       double v, max;
@@ -60,6 +68,8 @@ struct ClosedLoopSettings {
   static double limit(const std::string& key) noexcept {
     if (key == "runs") return 1e6;
     if (key == "replan_every_s") return 1e5;
+    if (key == "replan_budget_s") return 1e3;
+    if (key == "replan_goal_scale") return 1.0;
     if (key.find("position_m") != std::string::npos) return 1e7;
     if (key.find("velocity_mps") != std::string::npos) return 1e3;
     if (key.find("angular_velocity_deg_s") != std::string::npos) return 360.0;
