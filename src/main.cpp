@@ -637,7 +637,7 @@ std::string run_csv_text(const sc::RunOutcome& r) {
 const char* const kRunsHeader =
     "run,seed,success,in_goal,collision_free,duration_s,delta_v_mps,final_position_error_m,"
     "final_velocity_error_mps,final_attitude_error_deg,final_angular_velocity_error_deg_s,replans,"
-    "replans_unsolved,replan_latency_median_s,replan_latency_max_s,min_clearance_m,"
+    "replans_unsolved,replan_latency_median_s,replan_latency_max_s,initial_plan_latency_s,min_clearance_m,"
     "thrust_scale_x,thrust_scale_y,thrust_scale_z,misalignment_deg,torque_scale_x,torque_scale_y,torque_scale_z\n";
 
 std::string runs_csv_row(const sc::RunOutcome& r) {
@@ -651,7 +651,7 @@ std::string runs_csv_row(const sc::RunOutcome& r) {
                     ',' + g(r.final_errors.attitude_rad * kDeg) + ',' +
                     g(r.final_errors.angular_velocity_radps * kDeg) + ',' + std::to_string(r.replans) + ',' +
                     std::to_string(r.replans_unsolved) + ',' + g(lat.p50) + ',' + g(lat.max) + ',' +
-                    g(r.min_clearance_m);
+                    g(r.initial_plan_latency_s) + ',' + g(r.min_clearance_m);
   for (int k = 0; k < 3; ++k) row += ',' + g(r.draws.thrust_scale[k]);
   row += ',' + g(mis);
   for (int k = 0; k < 3; ++k) row += ',' + g(r.draws.torque_scale[k]);
@@ -758,6 +758,7 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   opt.replan = !a.open_loop;
   opt.replan_every_s = cl.replan_every_s;
   opt.replan_budget_s = cl.replan_budget_s;
+  opt.initial_budget_s = problem.planner.time_budget_s;  // the plan before the flight: the scenario's budget
 
   std::vector<int> mine;
   if (a.run_index) mine.push_back(*a.run_index);
@@ -903,8 +904,14 @@ int run_closed_loop(const ClosedLoopArgs& a) {
                          {"attitude_deg", tol.attitude_rad * kDeg},
                          {"angular_velocity_deg_s", tol.angular_velocity_radps * kDeg}};
   j["replans_per_run"] = spread_json(sum.replans_per_run, 1.0, false);
+  j["replans_total"] = sum.replans_total;
   j["replans_unsolved"] = sum.replans_unsolved;
+  j["replans_warm_incumbent"] = sum.replans_warm;
   j["replan_latency_s"] = spread_json(sum.replan_latency_s, 1.0, true);
+  if (!a.open_loop) {
+    j["initial_plan_latency_s"] = spread_json(sum.initial_plan_latency_s, 1.0, true);
+    j["initial_plans_unsolved"] = sum.initial_plans_unsolved;
+  }
   j["duration_s"] = spread_json(sum.duration_s, 1.0, false);
   if (std::isfinite(sum.worst_clearance_m)) j["worst_obstacle_clearance_m"] = sum.worst_clearance_m;
   else j["worst_obstacle_clearance_m"] = nullptr;
@@ -952,7 +959,7 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   os << io::terminal_safe(s.problem.name) << ": " << (a.open_loop ? "open loop" : "closed loop") << ", "
      << sum.successes << "/" << sum.runs << " runs succeeded (" << pct(sum.success_rate()) << " %); delta-v median "
      << csv_num(sum.delta_v_mps.p50) << " m/s, p95 " << csv_num(sum.delta_v_mps.p95) << " m/s (nominal "
-     << csv_num(nominal_dv) << "); replan latency median " << csv_num(sum.replan_latency_s.p50 * 1e3) << " ms, p99 "
+     << csv_num(nominal_dv) << "); in-flight replan latency median " << csv_num(sum.replan_latency_s.p50 * 1e3) << " ms, p99 "
      << csv_num(sum.replan_latency_s.p99 * 1e3) << " ms, max " << csv_num(sum.replan_latency_s.max * 1e3)
      << " ms; " << csv_num(wall_s) << " s on " << n_threads << " thread(s); outputs in " << io::terminal_safe(a.out_dir);
   std::cout << os.str() << std::endl;

@@ -18,9 +18,11 @@
 //!    model.hpp with the FreeSpace or Hcw policy) by RK4 with `refinement` (>= 4) times the
 //!    sub-steps the planner's model takes over the same segment, quaternion renormalised after
 //!    each sub-step;
-//!  - closed loop: at t = 0, replan_every_s, 2 replan_every_s, ... the planner replans from the
-//!    truth plus a navigation error, warm-started from the remainder of the plan being flown,
-//!    within `replan_budget_s`; open loop: the nominal plan is flown as it is;
+//!  - closed loop: at replan_every_s, 2 replan_every_s, ... (in flight, `replan_budget_s`; and
+//!    at t = 0 with `initial_budget_s` when replan_at_start) the planner replans
+//!    from the truth plus a navigation error, warm-started from the remainder of the plan being
+//!    flown; when a replan finds nothing the plan being flown is kept; open loop: the nominal
+//!    plan is flown as it is;
 //!  - the run stops at the end of the plan being flown (a plan whose start is already inside the
 //!    goal ends at once), or at `max_time_factor` times the nominal duration;
 //!  - success: the true final state is inside the goal tolerance, and every truth sample passed
@@ -69,7 +71,13 @@ struct ClosedLoopOptions {
   Dispersions dispersions;
   bool replan = true;              //!< false: open loop (fly the nominal plan as it is)
   double replan_every_s = 60.0;    //!< replanning period, s (> 0)
-  double replan_budget_s = 0.05;   //!< wall-clock budget of one replan, s (<= 0: the planner's own)
+  double replan_budget_s = 0.05;   //!< wall-clock budget of one in-flight replan, s (<= 0: the planner's own)
+  //! Budget of the plan made at t = 0 from the estimated dispersed start, before the flight
+  //! (<= 0: replan_budget_s). It is not in-flight and not latency-bound: the ground's plan.
+  double initial_budget_s = 0.0;
+  //! Replan at t = 0 too (from the estimated start, with initial_budget_s); false: fly the
+  //! nominal plan until the first in-flight replan at replan_every_s.
+  bool replan_at_start = false;
   int refinement = 4;              //!< truth sub-steps per planner sub-step (>= 4 is enforced)
   double max_time_factor = 4.0;    //!< stop after this many nominal durations at most
   bool record_trajectory = true;   //!< keep the executed trajectory in the outcome
@@ -94,9 +102,12 @@ struct RunOutcome {
   double delta_v_mps = 0.0;      //!< sum |applied thrust| dt / m along the truth
   GoalErrors final_errors{};
   double min_clearance_m = std::numeric_limits<double>::infinity();  //!< when the checker has min_clearance
-  int replans = 0;               //!< replans attempted
+  int replans = 0;               //!< in-flight replans attempted (t > 0)
   int replans_unsolved = 0;      //!< of those, how many kept the old plan
-  std::vector<double> replan_latency_s;  //!< planning_time_s of each replan
+  int replans_warm = 0;          //!< of those, how many had the warm start as first incumbent
+  std::vector<double> replan_latency_s;  //!< planning_time_s of each in-flight replan
+  bool initial_plan_solved = false;      //!< the t = 0 plan from the estimated start (closed loop)
+  double initial_plan_latency_s = 0.0;
   RunDraws draws;
   // The executed truth: states[i] at times_s[i]; commanded[i] / applied[i] held to times_s[i+1]
   // (the last row's are zero). Body frame controls, N and N m.
@@ -216,7 +227,7 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
   const double nominal_end = replanner.end_time_s();
   const double t_cap = opt.max_time_factor * std::max(nominal_end, 1.0);
   const double period = opt.replan_every_s > 0.0 ? opt.replan_every_s : 1e300;
-  double next_replan = opt.replan ? 0.0 : 1e300;
+  double next_replan = !opt.replan ? 1e300 : opt.replan_at_start ? 0.0 : period;
 
   State x = w.start;
   double t = 0.0;
@@ -243,10 +254,18 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
       const State est = detail::closed_loop::perturb(
           x, gaussian3(g, d.navigation_position_m), gaussian3(g, d.navigation_velocity_mps),
           gaussian3(g, d.navigation_attitude_rad), gaussian3(g, d.navigation_angular_velocity_radps));
-      const auto& r = replanner.replan(est, t, opt.replan_budget_s);
-      ++out.replans;
-      out.replan_latency_s.push_back(r.planning_time_s);
-      if (!r.solved()) ++out.replans_unsolved;
+      const bool initial = t <= kEps;
+      const double budget = initial && opt.initial_budget_s > 0.0 ? opt.initial_budget_s : opt.replan_budget_s;
+      const auto& r = replanner.replan(est, t, budget);
+      if (initial) {
+        out.initial_plan_solved = r.solved();
+        out.initial_plan_latency_s = r.planning_time_s;
+      } else {
+        ++out.replans;
+        out.replan_latency_s.push_back(r.planning_time_s);
+        if (!r.solved()) ++out.replans_unsolved;
+        if (r.warm_started) ++out.replans_warm;
+      }
       next_replan += period;
       while (next_replan <= t + kEps) next_replan += period;
     }
@@ -318,21 +337,25 @@ inline Spread spread(const std::vector<double>& v) {
 struct CampaignSummary {
   int runs = 0, successes = 0, in_goal = 0, collisions = 0;
   Spread delta_v_mps, position_error_m, velocity_error_mps, attitude_error_rad, rate_error_radps;
-  Spread replans_per_run, replan_latency_s, duration_s;
-  int replans_unsolved = 0;
+  Spread replans_per_run, replan_latency_s, duration_s, initial_plan_latency_s;
+  int replans_unsolved = 0, replans_warm = 0, replans_total = 0, initial_plans_unsolved = 0;
   double worst_clearance_m = std::numeric_limits<double>::infinity();
   double success_rate() const noexcept { return runs > 0 ? static_cast<double>(successes) / runs : 0.0; }
 };
 
 inline CampaignSummary summarize(const std::vector<RunOutcome>& runs) {
   CampaignSummary s;
-  std::vector<double> dv, pe, ve, ae, we, rp, lat, du;
+  std::vector<double> dv, pe, ve, ae, we, rp, lat, du, init;
   for (const RunOutcome& r : runs) {
     ++s.runs;
     s.successes += r.success ? 1 : 0;
     s.in_goal += r.in_goal ? 1 : 0;
     s.collisions += r.collision_free ? 0 : 1;
     s.replans_unsolved += r.replans_unsolved;
+    s.replans_warm += r.replans_warm;
+    s.replans_total += r.replans;
+    s.initial_plans_unsolved += (r.initial_plan_latency_s > 0.0 && !r.initial_plan_solved) ? 1 : 0;
+    init.push_back(r.initial_plan_latency_s);
     s.worst_clearance_m = std::min(s.worst_clearance_m, r.min_clearance_m);
     dv.push_back(r.delta_v_mps);
     pe.push_back(r.final_errors.position_m);
@@ -351,6 +374,7 @@ inline CampaignSummary summarize(const std::vector<RunOutcome>& runs) {
   s.replans_per_run = spread(rp);
   s.replan_latency_s = spread(lat);
   s.duration_s = spread(du);
+  s.initial_plan_latency_s = spread(init);
   return s;
 }
 
