@@ -2,7 +2,7 @@
 """sbmpo_verify: independent verifier of sbmpo-plan trajectories (shares no code with it).
 
     sbmpo_verify.py SCENARIO.yaml PLAN.csv [--json OUT.json] [--quiet]
-                    [--substeps-per-second K] [--applied-controls] [--no-goal]
+                    [--substeps-per-second K] [--applied-controls] [--no-goal] [--executed-run]
                     [--replay-position-tol-m M] [--replay-velocity-tol-mps MPS]
     sbmpo_verify.py --batch PAIRS.txt [--json OUT.json] [same options]
 
@@ -62,6 +62,9 @@ def _parser():
     p.add_argument("--applied-controls", action="store_true",
                    help="controls include actuator dispersions: allow 10%% over the limits")
     p.add_argument("--no-goal", action="store_true", help="skip the goal check")
+    p.add_argument("--executed-run", action="store_true",
+                   help="an executed closed-loop run (NAME/run-NNN.csv of sbmpo-plan --closed-loop): "
+                        "no start check, applied controls, contact-only obstacle check")
     p.add_argument("--replay-position-tol-m", type=float, default=1e-3, metavar="M",
                    help="largest replay position deviation, default 1e-3 m")
     p.add_argument("--replay-velocity-tol-mps", type=float, default=1e-4, metavar="MPS",
@@ -76,6 +79,7 @@ def _options(args):
             raise _UsageError("--%s must be a positive number" % name.replace("_", "-"))
     return {"substeps_per_second": args.substeps_per_second,
             "applied_controls": args.applied_controls, "check_goal": not args.no_goal,
+            "executed_run": args.executed_run,
             "replay_position_tol_m": args.replay_position_tol_m,
             "replay_velocity_tol_mps": args.replay_velocity_tol_mps}
 

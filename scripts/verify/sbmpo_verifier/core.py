@@ -17,6 +17,10 @@ Checks, in order (a check that cannot run because an earlier one failed is repor
               chaser's centre is inside the approach corridor, clearance > 0. Contact
               (clearance <= 0) always fails, even when clearance_m < 0.02 m. Reported per
               obstacle: the raw minimum clearance and the minimum of clearance - required.
+  executed_run=True (an executed closed-loop run, sbmpo-plan --closed-loop): row 0 is the
+              dispersed true start, so the start check is skipped; the controls are the applied
+              ones (applied_controls); the obstacle check asks for no contact only
+              (clearance > 0: the run's success criterion), not the planning margin clearance_m.
   approach.*  cone, closing_speed, keep_out_sphere, plume, passive_safety (approach.py)
 
 If the replay diverges (a state not finite or beyond +-1e12), replay fails and the goal,
@@ -57,6 +61,7 @@ DEFAULTS = {
     "distance_tol_m": 1e-3,
     "pose_step_m": 0.02,
     "obstacle_slack_m": 0.02,
+    "executed_run": False,
 }
 START_TOL = 1e-9
 MAX_SUBSTEPS = 5_000_000       # a day-long plan at 4 sub-steps per second is 345 600
@@ -107,7 +112,10 @@ class _Verification:
             for name in later + self._approach_checks():
                 self._skip(name, "the format check failed")
             return self._finish()
-        self._check_start()
+        if self.opt["executed_run"]:
+            self._skip("start", "an executed run starts at its dispersed true start")
+        else:
+            self._check_start()
         self._check_controls()
         self._replay()
         sane = np.all(np.isfinite(self.replay.states) & (np.abs(self.replay.states) < 1e12),
@@ -192,7 +200,8 @@ class _Verification:
 
     def _check_controls(self):
         sp = self.sc.spacecraft
-        slack = APPLIED_CONTROL_SLACK if self.opt["applied_controls"] else CONTROL_SLACK
+        applied = self.opt["applied_controls"] or self.opt["executed_run"]
+        slack = APPLIED_CONTROL_SLACK if applied else CONTROL_SLACK
         limits = np.asarray(sp.max_thrust + sp.max_torque)
         mags = np.abs(self.rows[:, 14:20])
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -278,7 +287,8 @@ class _Verification:
 
     def _check_obstacles(self):
         sc, poses = self.sc, self.poses
-        required = max(0.0, sc.clearance_m - self.opt["obstacle_slack_m"])
+        required = (0.0 if self.opt["executed_run"]
+                    else max(0.0, sc.clearance_m - self.opt["obstacle_slack_m"]))
         per, overall = [], None
         for ob in sc.obstacles:
             item = self._one_obstacle(ob, required)

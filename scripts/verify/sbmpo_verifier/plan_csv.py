@@ -17,6 +17,9 @@ from .errors import InputError
 
 HEADER = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,ux,uy,uz,taux,tauy,tauz"
 COLUMNS = HEADER.split(",")
+# An executed closed-loop run (sbmpo-plan --closed-loop, NAME/run-NNN.csv): the plan's columns
+# with the APPLIED controls in ux..tauz, then the commanded ones, which are read and dropped.
+EXECUTED_EXTRA = ",cmd_ux,cmd_uy,cmd_uz,cmd_taux,cmd_tauy,cmd_tauz"
 QUATERNION_TOL = 1e-6
 MAX_MAGNITUDE = 1e12            # m, m/s, s, N...: anything larger is not a plan
 
@@ -54,15 +57,19 @@ def _read_file(path):
     lines = [ln[:-1] if ln.endswith("\r") else ln for ln in lines]
     if not lines:
         raise InputError("%s: empty file (expected the header %s)" % (path, HEADER))
-    if lines[0] != HEADER:
+    extra = 0
+    if lines[0] == HEADER + EXECUTED_EXTRA:
+        extra = EXECUTED_EXTRA.count(",")
+    elif lines[0] != HEADER:
         raise InputError("%s: line 1: wrong header %r (expected %s)"
                          % (path, _short(lines[0]), HEADER))
     rows = []
     for number, line in enumerate(lines[1:], 2):
         fields = line.split(",")
-        if len(fields) != len(COLUMNS):
+        if len(fields) != len(COLUMNS) + extra:
             raise InputError("%s: line %d: %d fields, expected %d"
-                             % (path, number, len(fields), len(COLUMNS)))
+                             % (path, number, len(fields), len(COLUMNS) + extra))
+        fields = fields[:len(COLUMNS)]
         row = []
         for name, field in zip(COLUMNS, fields):
             try:
