@@ -100,3 +100,8 @@ endif()
 if(SBMPO_HAVE_RENDEZVOUS)
   sbmpo_bench_exe(search_alone SOURCES search_alone.cpp LIBS sbmpo::fcl)
 endif()
+
+# ---- closed loop: replan latency, warm start against cold, on the same states -----------------
+if(TARGET sbmpo::io)
+  sbmpo_bench_exe(replan_latency SOURCES replan_latency.cpp LIBS sbmpo::io)
+endif()

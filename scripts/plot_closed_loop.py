@@ -101,7 +101,7 @@ def main():
                  % (a.title or summary.get("name", ""), mode, summary["successes"], summary["runs"],
                     summary["replan_every_s"], 1e3 * summary["replan_latency_s"]["median"],
                     1e3 * summary["replan_latency_s"]["p99"]))
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
     fig.savefig(a.out, format="png", dpi=90)
 
 

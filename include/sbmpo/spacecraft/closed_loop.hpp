@@ -81,6 +81,9 @@ struct ClosedLoopOptions {
   int refinement = 4;              //!< truth sub-steps per planner sub-step (>= 4 is enforced)
   double max_time_factor = 4.0;    //!< stop after this many nominal durations at most
   bool record_trajectory = true;   //!< keep the executed trajectory in the outcome
+  //! Benchmark probe: before each in-flight replan, also plan COLD (no warm start) from the same
+  //! estimate with the same budget, and record its latency (the run still flies the warm plan).
+  bool cold_probe = false;
 };
 
 //! The per-run draws (what the seed gives, apart from the navigation errors drawn at replans).
@@ -106,6 +109,8 @@ struct RunOutcome {
   int replans_unsolved = 0;      //!< of those, how many kept the old plan
   int replans_warm = 0;          //!< of those, how many had the warm start as first incumbent
   std::vector<double> replan_latency_s;  //!< planning_time_s of each in-flight replan
+  std::vector<double> cold_latency_s;    //!< cold_probe: planning_time_s of the cold plans
+  int cold_unsolved = 0;                 //!< cold_probe: cold plans that found nothing
   bool initial_plan_solved = false;      //!< the t = 0 plan from the estimated start (closed loop)
   double initial_plan_latency_s = 0.0;
   RunDraws draws;
@@ -256,6 +261,12 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
           gaussian3(g, d.navigation_attitude_rad), gaussian3(g, d.navigation_angular_velocity_radps));
       const bool initial = t <= kEps;
       const double budget = initial && opt.initial_budget_s > 0.0 ? opt.initial_budget_s : opt.replan_budget_s;
+      if (opt.cold_probe && !initial) {
+        if (budget > 0.0) replanner.planner().set_time_budget_s(budget);
+        const auto& c = replanner.planner().plan(est);
+        out.cold_latency_s.push_back(c.planning_time_s);
+        if (!c.solved()) ++out.cold_unsolved;
+      }
       const auto& r = replanner.replan(est, t, budget);
       if (initial) {
         out.initial_plan_solved = r.solved();

@@ -100,6 +100,9 @@ class Replanner {
   //! The plan clock's time at which the adopted plan's own t = 0 lies.
   double plan_time_offset_s() const noexcept { return t_offset_s_; }
   bool solved() const noexcept { return solved_; }
+  //! The planner replanning is done with (for a cold plan from the same state: the adopted plan
+  //! lives in this object's buffers, so planning with it directly does not disturb that plan).
+  Facade& planner() noexcept { return *planner_; }
   const std::vector<State>& states() const noexcept { return states_; }
   const std::vector<Control>& controls() const noexcept { return u_; }
   const std::vector<double>& times_s() const noexcept { return t_; }
