@@ -128,3 +128,8 @@ if(TARGET sbmpo-plan)
                    --out ${CMAKE_CURRENT_BINARY_DIR}/approach-family-quick -n 4 --require-solved 4)
   set_tests_properties(bench_approach_family_quick PROPERTIES LABELS bench TIMEOUT 600)
 endif()
+
+# ---- closed loop: replan latency, warm start against cold, on the same states -----------------
+if(TARGET sbmpo::io)
+  sbmpo_bench_exe(replan_latency SOURCES replan_latency.cpp LIBS sbmpo::io)
+endif()
