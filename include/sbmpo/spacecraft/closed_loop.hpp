@@ -165,6 +165,27 @@ struct has_min_clearance<C, std::void_t<decltype(static_cast<double>(
                                 std::declval<const C&>().min_clearance(std::declval<const State&>())))>>
     : std::true_type {};
 
+//! The obstacle clearance of `s`, m: the checker's own min_clearance, or that of the first part
+//! of a composite checker (sbmpo::AllOf<ObstacleField, ...>: the obstacles come first); +inf
+//! when neither has one.
+template <class C, class = void>
+struct has_first_part : std::false_type {};
+template <class C>
+struct has_first_part<C, std::void_t<decltype(std::declval<const C&>().template get<0>())>> : std::true_type {};
+
+template <class C>
+double clearance_of(const C& c, const State& s) noexcept {
+  if constexpr (has_min_clearance<C>::value) {
+    return c.min_clearance(s);
+  } else if constexpr (has_first_part<C>::value) {
+    return clearance_of(c.template get<0>(), s);
+  } else {
+    (void)c;
+    (void)s;
+    return std::numeric_limits<double>::infinity();
+  }
+}
+
 template <class C>
 bool edge_ok(const C& c, const State& a, const Control& u, const State& b, double dt) noexcept {
   if constexpr (spacecraft::detail::has_edge_collision_free_u<C>::value) {
@@ -244,8 +265,7 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
     out.applied.push_back(ua);
   };
   const auto check_state = [&](const State& s, double ts) {
-    if constexpr (detail::closed_loop::has_min_clearance<TruthChecker>::value)
-      out.min_clearance_m = std::min(out.min_clearance_m, truth_checker.min_clearance(s));
+    out.min_clearance_m = std::min(out.min_clearance_m, detail::closed_loop::clearance_of(truth_checker, s));
     if (out.collision_free && !truth_checker.state_valid(s)) {
       out.collision_free = false;
       out.first_violation_time_s = ts;
