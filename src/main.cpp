@@ -760,6 +760,7 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   // The replanning planners: the problem's settings, the replan budget as their budget.
   sc::Problem replan_problem = problem;
   replan_problem.planner.time_budget_s = cl.replan_budget_s;
+  replan_problem.planner.improve_iterations = cl.replan_improve_iterations;
   replan_problem.goal.tolerance.position_m *= cl.replan_goal_scale;
   replan_problem.goal.tolerance.velocity_mps *= cl.replan_goal_scale;
   replan_problem.goal.tolerance.attitude_rad *= cl.replan_goal_scale;
@@ -881,6 +882,7 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   j["replan_every_s"] = cl.replan_every_s;
   j["replan_budget_s"] = cl.replan_budget_s;
   j["replan_goal_scale"] = cl.replan_goal_scale;
+  j["replan_improve_iterations"] = cl.replan_improve_iterations;
   const auto& d = cl.dispersions;
   j["dispersions"] = {{"start_position_m", d.start_position_m},
                       {"start_velocity_mps", d.start_velocity_mps},

@@ -21,6 +21,9 @@ struct ClosedLoopSettings {
   //! open-loop stretch after the last replan ends inside the full tolerance. Success is judged
   //! on the full tolerance.
   double replan_goal_scale = 0.5;
+  //! Improving expansions of each in-flight replan after its first incumbent (the warm start),
+  //! in place of planner.improve_iterations: a replan has a latency budget, the first plan not.
+  int replan_improve_iterations = 400;
   struct Dispersions {
     double start_position_m = 0.0;               //!< target frame
     double start_velocity_mps = 0.0;             //!< target frame
@@ -41,6 +44,7 @@ struct ClosedLoopSettings {
     if (!(replan_every_s > 0.0) || !(replan_every_s <= 1e5)) return "replan_every_s";
     if (!(replan_budget_s > 0.0) || !(replan_budget_s <= 1e3)) return "replan_budget_s";
     if (!(replan_goal_scale > 0.0) || !(replan_goal_scale <= 1.0)) return "replan_goal_scale";
+    if (replan_improve_iterations < 0) return "replan_improve_iterations";
     const Dispersions& d = dispersions;
     struct Item {
       double v, max;
