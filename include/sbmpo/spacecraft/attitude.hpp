@@ -133,12 +133,4 @@ inline double attitude_angle_rad(const Quat& a, const Quat& b) noexcept {
   return 2.0 * std::atan2(d.tail<3>().norm(), std::fabs(d[0]));
 }
 
-//! Quaternion kinematics of eq. (2): q' = ½ q ⊗ (0, omega_B), omega_B in rad/s, body frame.
-inline Quat quat_derivative(const Quat& q, const Eigen::Vector3d& omega_B_radps) noexcept {
-  const double w = q[0], x = q[1], y = q[2], z = q[3];
-  const double p = omega_B_radps[0], r = omega_B_radps[1], s = omega_B_radps[2];
-  return 0.5 * Quat(-x * p - y * r - z * s, w * p + y * s - z * r, w * r + z * p - x * s,
-                    w * s + x * r - y * p);
-}
-
 }  // namespace sbmpo::spacecraft

@@ -277,8 +277,6 @@ class BasicObstacleField<obstacles::KindList<G...>> {
   bool target_body(std::size_t i) const noexcept {
     return data_ && i < data_->target_body.size() && data_->target_body[i] != 0;
   }
-  //! Half diagonal of the chaser's box (m).
-  double spacecraft_radius_m() const noexcept { return rho_; }
   //! Bytes held by the built obstacles and their trees (not counting this handle).
   std::size_t memory_bytes() const noexcept {
     if (!data_) return 0;
