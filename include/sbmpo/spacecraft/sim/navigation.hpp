@@ -1,0 +1,155 @@
+#pragma once
+//! @file navigation.hpp
+//! Navigation errors that persist: a Navigation (interfaces.hpp) whose error on each of its 12
+//! channels (position m and velocity m/s per axis of T, attitude rad as a rotation vector about
+//! the body axes, body rate rad/s per body axis) is a first-order Gauss-Markov process plus,
+//! optionally, a constant bias drawn once per run.
+//!
+//! Gauss-Markov with standard deviation sigma and correlation time tau (the stationary solution
+//! of de/dt = −e / tau + white noise): its autocorrelation is sigma² exp(−|dt| / tau), and its
+//! exact discretisation between two samples dt apart is
+//!   e_{k+1} = phi e_k + sigma sqrt(1 − phi²) w_k,   phi = exp(−dt / tau),  w_k ~ N(0, 1),
+//! so any sampling (the control rate, or irregular) has the stationary variance sigma² and the
+//! right correlation. The first sample is drawn from the stationary law N(0, sigma²). tau = 0
+//! is white noise (a fresh N(0, sigma²) at every call, today's model); tau = +inf a constant.
+//! Two calls at the same time see the same error (phi = 1, no new noise) except with tau = 0.
+//! The bias: b ~ N(0, sigma²) per channel, the same sigmas, drawn at reset(); the total error
+//! is e + b, of variance 2 sigma² over runs when the bias is on.
+//!
+//! The estimate is the truth with these errors (closed_loop.hpp's perturb: r, v in T plus the
+//! errors, q turned by the body-axes rotation vector, omega plus the rate error).
+//!
+//! Reproducible from the seed: std::mt19937_64 and the Box-Muller Gaussians of closed_loop.hpp;
+//! reset() draws 24 numbers (12 bias, 12 first samples, whether the bias is on or not) and
+//! each later estimate() 12, in the channel order above, whatever the settings.
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+
+#include <Eigen/Core>
+
+#include "sbmpo/spacecraft/closed_loop.hpp"
+#include "sbmpo/spacecraft/sim/interfaces.hpp"
+
+namespace sbmpo::spacecraft::sim {
+
+//! One scalar first-order Gauss-Markov process sampled at arbitrary times (file comment).
+struct GaussMarkov {
+  double sigma = 0.0;          //!< stationary standard deviation (>= 0)
+  double correlation_s = 0.0;  //!< tau, s (0: white; +inf: constant)
+
+  //! phi and sqrt(1 − phi²) for a step of dt_s >= 0, with expm1 so that short steps keep
+  //! their digits.
+  void coefficients(double dt_s, double& phi, double& gain) const noexcept {
+    if (correlation_s == 0.0) {
+      phi = 0.0;
+      gain = 1.0;
+      return;
+    }
+    if (!(dt_s > 0.0) || std::isinf(correlation_s)) {
+      phi = 1.0;
+      gain = 0.0;
+      return;
+    }
+    const double x = dt_s / correlation_s;
+    phi = std::exp(-x);
+    gain = std::sqrt(-std::expm1(-2.0 * x));
+  }
+  //! The next sample dt_s after `e`, given a standard normal w.
+  double step(double e, double dt_s, double w) const noexcept {
+    double phi = 0.0, gain = 0.0;
+    coefficients(dt_s, phi, gain);
+    return phi * e + sigma * gain * w;
+  }
+};
+
+//! The navigation error settings (closed_loop.dispersions in the YAML: navigation_position_m
+//! and the three others are the sigmas; navigation_correlation_s sets all four correlation
+//! times; navigation_bias the bias). SI: m, m/s, rad, rad/s, s.
+struct NavigationOptions {
+  double position_m = 0.0, velocity_mps = 0.0, attitude_rad = 0.0, angular_velocity_radps = 0.0;
+  double position_correlation_s = 0.0, velocity_correlation_s = 0.0, attitude_correlation_s = 0.0,
+         angular_velocity_correlation_s = 0.0;
+  bool bias = false;
+
+  void set_correlation_s(double tau_s) noexcept {
+    position_correlation_s = velocity_correlation_s = attitude_correlation_s = angular_velocity_correlation_s = tau_s;
+  }
+  //! nullptr, or the YAML key of the first bad setting (sigmas finite >= 0, correlation >= 0).
+  const char* validate() const noexcept {
+    const double s[4] = {position_m, velocity_mps, attitude_rad, angular_velocity_radps};
+    const char* sk[4] = {"closed_loop.dispersions.navigation_position_m", "closed_loop.dispersions.navigation_velocity_mps",
+                         "closed_loop.dispersions.navigation_attitude_deg",
+                         "closed_loop.dispersions.navigation_angular_velocity_deg_s"};
+    for (int i = 0; i < 4; ++i)
+      if (!(s[i] >= 0.0) || !std::isfinite(s[i])) return sk[i];
+    const double c[4] = {position_correlation_s, velocity_correlation_s, attitude_correlation_s,
+                         angular_velocity_correlation_s};
+    for (double v : c)
+      if (!(v >= 0.0)) return "closed_loop.dispersions.navigation_correlation_s";
+    return nullptr;
+  }
+};
+
+//! The 12 channels' errors: position (0..2), velocity (3..5), attitude (6..8), rate (9..11).
+using NavigationError = Eigen::Matrix<double, 12, 1>;
+
+//! Gauss-Markov navigation with a per-run bias (file comment). Meets check_navigation.
+class GaussMarkovNavigation {
+ public:
+  explicit GaussMarkovNavigation(const NavigationOptions& options = NavigationOptions{}, std::uint64_t seed = 1) noexcept
+      : opt_(options) {
+    const double s[4] = {opt_.position_m, opt_.velocity_mps, opt_.attitude_rad, opt_.angular_velocity_radps};
+    const double c[4] = {opt_.position_correlation_s, opt_.velocity_correlation_s, opt_.attitude_correlation_s,
+                         opt_.angular_velocity_correlation_s};
+    for (int i = 0; i < 12; ++i) channel_[i] = GaussMarkov{s[i / 3], c[i / 3]};
+    reset(seed);
+  }
+
+  //! A new run: reseed, draw the bias and the first Gauss-Markov sample.
+  void reset(std::uint64_t seed) noexcept {
+    rng_.seed(seed);
+    for (int i = 0; i < 12; ++i) bias_[i] = channel_[i].sigma * spacecraft::detail::closed_loop::gaussian(rng_);
+    if (!opt_.bias) bias_.setZero();
+    for (int i = 0; i < 12; ++i) markov_[i] = channel_[i].sigma * spacecraft::detail::closed_loop::gaussian(rng_);
+    started_ = false;
+    last_t_ = 0.0;
+  }
+
+  //! The error at t_s (advancing the processes from the last call's time), without the state.
+  const NavigationError& sample(double t_s) noexcept {
+    if (started_) {
+      const double dt = t_s > last_t_ ? t_s - last_t_ : 0.0;
+      for (int i = 0; i < 12; ++i) markov_[i] = channel_[i].step(markov_[i], dt, spacecraft::detail::closed_loop::gaussian(rng_));
+      if (t_s > last_t_) last_t_ = t_s;
+    } else {
+      started_ = true;
+      last_t_ = t_s;
+    }
+    error_ = markov_ + bias_;
+    return error_;
+  }
+
+  State estimate(const State& truth, double t_s) noexcept {
+    const NavigationError& e = sample(t_s);
+    return spacecraft::detail::closed_loop::perturb(truth, e.segment<3>(0), e.segment<3>(3), e.segment<3>(6), e.segment<3>(9));
+  }
+
+  const NavigationError& error() const noexcept { return error_; }  //!< the last sample's
+  const NavigationError& bias() const noexcept { return bias_; }
+  const NavigationOptions& options() const noexcept { return opt_; }
+
+ private:
+  NavigationOptions opt_;
+  GaussMarkov channel_[12];
+  NavigationError bias_ = NavigationError::Zero(), markov_ = NavigationError::Zero(), error_ = NavigationError::Zero();
+  std::mt19937_64 rng_;
+  bool started_ = false;
+  double last_t_ = 0.0;
+};
+
+static_assert(check_navigation<GaussMarkovNavigation>::value, "GaussMarkovNavigation meets the Navigation interface");
+
+}  // namespace sbmpo::spacecraft::sim
