@@ -79,6 +79,11 @@ add_test(NAME verify_unit
 set_tests_properties(verify_unit PROPERTIES LABELS unit TIMEOUT 300)
 endif()
 
+# The two-body truth against the verifier's own replay (tests/sim/replay; Release build only).
+if(NOT SBMPO_SANITIZE)
+  add_subdirectory(sim/replay)
+endif()
+
 # Every public header compiles alone (a build-time check; the sanitizer build leaves it out).
 if(NOT SBMPO_SANITIZE)
   add_subdirectory(headers)
