@@ -133,3 +133,10 @@ endif()
 if(TARGET sbmpo::io)
   sbmpo_bench_exe(replan_latency SOURCES replan_latency.cpp LIBS sbmpo::io)
 endif()
+
+# ---- the truth models (issue 21): HCW against the two-body truth, PWM on the shipped plans ------
+#   truth_divergence [--altitude-km 400] [--out FILE]              (prints a Markdown table)
+#   pwm_plans SCENARIO.yaml PLAN.csv ... [--period-s 1]            (needs sbmpo::io)
+if(SBMPO_HAVE_SPACECRAFT)
+  sbmpo_bench_exe(truth_divergence SOURCES truth_divergence.cpp)
+endif()
