@@ -146,6 +146,43 @@ TEST(Thrusters, MinimumImpulseAccounting) {
   EXPECT_EQ(acc.carried_impulse_Ns(), Eigen::Vector3d::Zero());
 }
 
+// Round (the default): a sigma-delta modulator. The carry stays within half a minimum impulse,
+// fired plus carried is the commanded impulse, and for a steady small command the carry
+// averages to zero (Accumulate's lags by about half a minimum impulse).
+TEST(Thrusters, RoundingKeepsTheImpulseCentred) {
+  const double imin = 0.01, period = 1.0;
+  EXPECT_EQ(sim::ThrusterOptions{}.below_minimum, sim::BelowMinimum::Round);
+  sim::ThrusterActuator rnd(pwm(imin, sim::PulseAlignment::Centred, sim::BelowMinimum::Round)), acc(pwm(imin));
+  const sc::Control u = thrust(0.0037, -0.0061, 0.0002);
+  Eigen::Vector3d fired = Eigen::Vector3d::Zero(), mean_rnd = Eigen::Vector3d::Zero(), mean_acc = Eigen::Vector3d::Zero();
+  const int n = 1000;
+  for (int k = 1; k <= n; ++k) {
+    const auto p = rnd.apply(u, period);
+    fired += p.impulse().head<3>();
+    for (int i = 0; i < p.count; ++i)
+      for (int a = 0; a < 3; ++a) {
+        const double f = p.piece[static_cast<std::size_t>(i)].applied[a];
+        EXPECT_TRUE(f == 0.0 || std::fabs(f) == 1.0);
+      }
+    acc.apply(u, period);
+    EXPECT_LT((fired + rnd.carried_impulse_Ns() - k * period * u.head<3>()).norm(), 1e-12) << k;  // sums of ~6 N s
+    EXPECT_LE(rnd.carried_impulse_Ns().cwiseAbs().maxCoeff(), 0.5 * imin + 1e-15) << k;
+    mean_rnd += rnd.carried_impulse_Ns() / n;
+    mean_acc += acc.carried_impulse_Ns() / n;
+  }
+  // Steady commands: Accumulate's carry sits near +-I_min / 2 in the command's direction (the
+  // demand ramps from 0 to I_min), Round's near zero.
+  EXPECT_GT(mean_acc[0], 0.3 * imin);
+  EXPECT_LT(mean_acc[1], -0.3 * imin);
+  EXPECT_LT(std::fabs(mean_rnd[0]), 0.1 * imin);
+  EXPECT_LT(std::fabs(mean_rnd[1]), 0.1 * imin);
+  // A demand of exactly half a bit fires a whole one; just below it, nothing.
+  sim::ThrusterActuator half(pwm(imin, sim::PulseAlignment::Centred, sim::BelowMinimum::Round));
+  EXPECT_NEAR(half.apply(thrust(0.005, 0.0049, 0.0), period).impulse()[0], imin, 1e-16);
+  EXPECT_NEAR(half.carried_impulse_Ns()[0], -0.005, 1e-16);
+  EXPECT_NEAR(half.carried_impulse_Ns()[1], 0.0049, 1e-16);
+}
+
 TEST(Thrusters, SaturationAndThrottle) {
   sim::ThrusterActuator act(pwm(0.01));
   const auto p = act.apply(thrust(3.0, -2.0, 0.5), 2.0);  // beyond the 1 N thrusters on x, y

@@ -12,13 +12,20 @@
 //! the minimum impulse bit I_min (min_impulse_Ns; equivalently a minimum on-time I_min / F_k).
 //! A command beyond F_k saturates (tau_k = T) and the excess is not carried (no wind-up).
 //!
-//! Below the minimum impulse (|D_k| < I_min) nothing fires, and:
-//!   - Accumulate (the default): the impulse is carried, c_k = D_k, and fires in a later period
-//!     once the demand reaches I_min. The cumulative impulse then never differs from the
-//!     commanded one by more than I_min per axis, so the mean force is kept (the carry is lost
-//!     only to saturation or to reset());
-//!   - Drop: c_k = 0: the impulse is lost, as a thruster that simply ignores short pulses.
-//! After any firing c_k = 0.
+//! Below the minimum impulse (|D_k| < I_min), three rules:
+//!   - Round (the default): the demand is rounded to the nearer of 0 and I_min: from
+//!     |D_k| >= I_min / 2 one minimum impulse fires, and the difference is carried,
+//!     c_k = D_k − I_min sign(D_k) (an overshoot the next periods give back); below I_min / 2
+//!     nothing fires and c_k = D_k. A sigma-delta modulator: |c_k| <= I_min / 2 at all times,
+//!     and for a steady small command the carry averages to zero, so the delivered impulse
+//!     neither lags nor leads the commanded one on average;
+//!   - Accumulate: nothing fires until the demand reaches I_min, c_k = D_k meanwhile. The
+//!     cumulative impulse never differs from the commanded one by more than I_min (it lags by
+//!     I_min / 2 on average for a steady small command);
+//!   - Drop: nothing fires and c_k = 0: the impulse is lost, as a thruster that ignores pulses
+//!     shorter than its minimum on-time.
+//! Round and Accumulate keep the mean force (the carry is lost only to saturation or reset()).
+//! A demand of I_min or more fires exactly (c_k = 0 after it).
 //!
 //! Pulse placement within the period (PulseAlignment):
 //!   - Centred (the default): on over [(T − tau)/2, (T + tau)/2]. The force's first moment
@@ -56,7 +63,7 @@
 namespace sbmpo::spacecraft::sim {
 
 enum class PulseAlignment { Centred, Leading };
-enum class BelowMinimum { Accumulate, Drop };
+enum class BelowMinimum { Round, Accumulate, Drop };
 
 //! closed_loop.thrusters in the YAML.
 struct ThrusterOptions {
@@ -65,7 +72,7 @@ struct ThrusterOptions {
   double min_impulse_Ns = 0.0;   //!< minimum impulse bit, N s (>= 0; 0: throttle)
   double noise = 0.0;            //!< relative 1-sigma of each pulse's thrust, [0, 0.5]
   PulseAlignment alignment = PulseAlignment::Centred;
-  BelowMinimum below_minimum = BelowMinimum::Accumulate;
+  BelowMinimum below_minimum = BelowMinimum::Round;
 
   //! nullptr, or the YAML key of the first bad setting.
   const char* validate() const noexcept {
@@ -123,12 +130,19 @@ class ThrusterActuator {
       const double u = commanded_body[kThrust + k];
       const double d = (std::isfinite(u) ? u * period_s : 0.0) + carry_Ns_[k];
       const double f = thrust_N_[k];
-      if (std::fabs(d) < opt_.min_impulse_Ns) {
-        carry_Ns_[k] = opt_.below_minimum == BelowMinimum::Accumulate ? d : 0.0;
-        continue;
+      double fire = std::fabs(d);  // the impulse to fire, N s (>= I_min when it fires at all)
+      if (fire < opt_.min_impulse_Ns) {
+        const bool round_up = opt_.below_minimum == BelowMinimum::Round && fire >= 0.5 * opt_.min_impulse_Ns;
+        if (!round_up) {
+          carry_Ns_[k] = opt_.below_minimum == BelowMinimum::Drop ? 0.0 : d;
+          continue;
+        }
+        fire = opt_.min_impulse_Ns;
+        carry_Ns_[k] = d - (d > 0.0 ? fire : -fire);
+      } else {
+        carry_Ns_[k] = 0.0;
       }
-      carry_Ns_[k] = 0.0;
-      double tau = std::min(std::fabs(d), f * period_s) / f;
+      double tau = std::min(fire, f * period_s) / f;
       if (tau > period_s * (1.0 - 1e-12)) tau = period_s;  // no sliver piece beside a full pulse
       force[static_cast<std::size_t>(k)] = (d > 0.0 ? f : -f) * (1.0 + w[k]);
       const double start = opt_.alignment == PulseAlignment::Centred ? 0.5 * (period_s - tau) : 0.0;
@@ -161,7 +175,8 @@ class ThrusterActuator {
     return out;
   }
 
-  //! The impulse commanded but not yet fired, per body axis, N s (|c_k| < min_impulse_Ns).
+  //! The impulse commanded but not yet fired (negative: fired ahead), per body axis, N s:
+  //! |c_k| < min_impulse_Ns (Accumulate), <= min_impulse_Ns / 2 (Round), 0 (Drop).
   const Eigen::Vector3d& carried_impulse_Ns() const noexcept { return carry_Ns_; }
   //! Full thrust of each axis's thrusters, N.
   const Eigen::Vector3d& thrust_N() const noexcept { return thrust_N_; }
