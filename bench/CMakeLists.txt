@@ -35,6 +35,8 @@ if(benchmark_FOUND)
   else()
     message(STATUS "sbmpo bench: spacecraft headers missing, bench_spacecraft skipped")
   endif()
+  sbmpo_bench_exe(bench_truth SOURCES bench_truth.cpp LIBS benchmark::benchmark)  # issue 21
+  list(APPEND _bench_targets bench_truth)
   if(SBMPO_HAVE_RENDEZVOUS)
     sbmpo_bench_exe(bench_fcl SOURCES bench_fcl.cpp LIBS benchmark::benchmark sbmpo::fcl)
     list(APPEND _bench_targets bench_fcl)
