@@ -97,10 +97,12 @@ def main():
     axh.set_ylabel("runs")
     axh.legend(fontsize=8)
     mode = summary.get("mode", "closed_loop").replace("_", " ")
-    fig.suptitle("%s: %s, %d/%d succeeded; replan every %g s; latency median %.2f ms, p99 %.2f ms"
+    lat = summary.get("replan_latency_s")  # null when no replan was made (open loop)
+    lat_text = ("latency median %.2f ms, p99 %.2f ms" % (1e3 * lat["median"], 1e3 * lat["p99"])
+                if lat else "no in-flight replan")
+    fig.suptitle("%s: %s, %d/%d succeeded; replan every %g s; %s"
                  % (a.title or summary.get("name", ""), mode, summary["successes"], summary["runs"],
-                    summary["replan_every_s"], 1e3 * summary["replan_latency_s"]["median"],
-                    1e3 * summary["replan_latency_s"]["p99"]))
+                    summary["replan_every_s"], lat_text))
     fig.tight_layout(rect=(0, 0, 1, 0.95))
     fig.savefig(a.out, format="png", dpi=90)
 

@@ -125,105 +125,119 @@ std::string find_script(const char* env_var, const std::string& file) {
 
 std::string find_plot_script() { return find_script("SBMPO_PLOT_SCRIPT", "plot_trajectory.py"); }
 
-std::string draw_closed_loop_plot(const io::OutputTarget& plot, const io::Json& data, const std::string& title) {
+namespace {
+
+std::string python_exe() {
+  const char* py_env = std::getenv("SBMPO_PYTHON");
+  return py_env ? py_env : "/usr/bin/python3";
+}
+
+//! The format of a plot path (its extension, lower case; "png" without one).
+std::string plot_format(const std::string& path) {
+  std::string fmt = "png";
+  const auto dot = path.find_last_of('.');
+  if (dot != std::string::npos && path.find('/', dot) == std::string::npos) fmt = path.substr(dot + 1);
+  for (char& c : fmt) c = static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+  return fmt;
+}
+
+//! Scratch inputs for a script: beside the plot when it is a file, else in $TMPDIR.
+std::string scratch_folder(const io::OutputTarget& plot) {
+  if (plot.mode == io::OutputMode::Replace) {
+    const auto slash = plot.file.find_last_of('/');
+    return slash == std::string::npos ? "." : slash == 0 ? "/" : plot.file.substr(0, slash);
+  }
+  const char* tmp = std::getenv("TMPDIR");
+  return tmp && *tmp ? tmp : "/tmp";
+}
+
+//! Run `script` with `args` + ["--out", IMAGE] so that IMAGE becomes output `index` of `plan`
+//! (staged: committed with the invocation's other outputs). "" or one line.
+std::string render(io::OutputPlan& plan, int index, const std::string& script_name, const std::string& script,
+                   std::vector<std::string> args) {
+  const io::OutputTarget& plot = plan.target(index);
+  const std::string what = "cannot draw '" + plot.path + "': ";
+  const std::string python = python_exe();
+  std::string image_path;
+  io::ScratchFile image;
+  if (plot.mode == io::OutputMode::Replace) {
+    if (std::string err = plan.stage(index, ""); !err.empty()) return err;
+    image_path = plan.writer(index).temp_path();
+  } else {
+    if (std::string err = image.create(scratch_folder(plot)); !err.empty()) return what + err;
+    image_path = image.path();
+  }
+  args.insert(args.begin(), {python, script});
+  args.push_back("--out");
+  args.push_back(image_path);
+  std::string child_err;
+  const int rc = run_captured(args, child_err);
+  if (rc != 0) {
+    const std::string line = last_line(child_err);
+    if (rc < 0) return what + "cannot start " + python + (line.empty() ? "" : ": " + line);
+    return what + script_name + " failed (exit status " + std::to_string(rc) + ")" +
+           (line.empty() ? std::string() : ": " + line);
+  }
+  if (plot.mode == io::OutputMode::Replace) return {};
+  std::string bytes;
+  if (std::string err = io::read_capped(image_path, std::size_t{1} << 30, io::InputKind::RegularFile, bytes);
+      !err.empty())
+    return what + "cannot read the drawn image: " + err;
+  return plan.stage(index, bytes);
+}
+
+}  // namespace
+
+std::string check_plotter(const std::string& plot_path, bool closed_loop) {
+  const std::string what = "cannot draw '" + plot_path + "': ";
+  const std::string fmt = plot_format(plot_path);
+  static const char* const kFormats[] = {"png", "pdf", "svg", "svgz", "eps", "ps"};
+  bool known = false;
+  for (const char* f : kFormats) known = known || fmt == f;
+  if (!known) return what + "'" + fmt + "' is not a plot format (png, pdf, svg, svgz, eps, ps)";
+  const std::string script = closed_loop ? find_script("SBMPO_CLOSED_LOOP_PLOT_SCRIPT", "plot_closed_loop.py")
+                                         : find_plot_script();
+  if (script.empty())
+    return what + (closed_loop ? "scripts/plot_closed_loop.py not found (set SBMPO_CLOSED_LOOP_PLOT_SCRIPT)"
+                               : "scripts/plot_trajectory.py not found (set SBMPO_PLOT_SCRIPT)");
+  const std::string python = python_exe();
+  std::string child_err;
+  const int rc = run_captured({python, "-c", "import matplotlib"}, child_err);
+  if (rc != 0) {
+    const std::string line = last_line(child_err);
+    if (rc < 0) return what + "cannot start " + python + (line.empty() ? "" : ": " + line);
+    return what + python + " cannot import matplotlib" + (line.empty() ? std::string() : ": " + line);
+  }
+  return {};
+}
+
+std::string draw_closed_loop_plot(io::OutputPlan& plan, int index, const io::Json& data, const std::string& title) {
+  const io::OutputTarget& plot = plan.target(index);
   const std::string what = "cannot draw '" + plot.path + "': ";
   const std::string script = find_script("SBMPO_CLOSED_LOOP_PLOT_SCRIPT", "plot_closed_loop.py");
   if (script.empty()) return what + "scripts/plot_closed_loop.py not found (set SBMPO_CLOSED_LOOP_PLOT_SCRIPT)";
-  const char* py_env = std::getenv("SBMPO_PYTHON");
-  const std::string python = py_env ? py_env : "/usr/bin/python3";
-  std::string folder;
-  if (plot.mode == io::OutputMode::Replace) {
-    const auto slash = plot.file.find_last_of('/');
-    folder = slash == std::string::npos ? "." : slash == 0 ? "/" : plot.file.substr(0, slash);
-  } else {
-    const char* tmp = std::getenv("TMPDIR");
-    folder = tmp && *tmp ? tmp : "/tmp";
-  }
-  io::ScratchFile data_file, image;
-  std::string err = data_file.create(folder);
-  if (!err.empty()) return what + err;
+  io::ScratchFile data_file;
+  if (std::string err = data_file.create(scratch_folder(plot)); !err.empty()) return what + err;
   if (!write_whole(data_file.path(), io::json_text(data)))
-    return what + "cannot write its input file in '" + folder + "'";
-  io::OutputWriter out;
-  std::string image_path;
-  if (plot.mode == io::OutputMode::Replace) {
-    err = out.open(plot);
-    if (!err.empty()) return err;
-    image_path = out.temp_path();
-  } else {
-    err = image.create(folder);
-    if (!err.empty()) return what + err;
-    image_path = image.path();
-  }
-  std::string child_err;
-  const int rc = run_captured({python, script, "--data", data_file.path(), "--out", image_path, "--title", title},
-                              child_err);
-  if (rc != 0) {
-    std::string line = last_line(child_err);
-    if (rc < 0) return what + "cannot start " + python + (line.empty() ? "" : ": " + line);
-    return what + "plot_closed_loop.py failed (exit status " + std::to_string(rc) + ")" +
-           (line.empty() ? std::string() : ": " + line);
-  }
-  if (plot.mode == io::OutputMode::Replace) return out.commit();
-  std::string bytes;
-  err = io::read_capped(image_path, std::size_t{1} << 30, io::InputKind::RegularFile, bytes);
-  if (!err.empty()) return what + "cannot read the drawn image: " + err;
-  return io::write_output(plot, bytes);
+    return what + "cannot write its input file in '" + scratch_folder(plot) + "'";
+  return render(plan, index, "plot_closed_loop.py", script, {"--data", data_file.path(), "--title", title});
 }
 
-std::string draw_plot(const io::OutputTarget& plot, const std::string& csv_text, const io::Json& scene,
+std::string draw_plot(io::OutputPlan& plan, int index, const std::string& csv_text, const io::Json& scene,
                       const std::string& title) {
+  const io::OutputTarget& plot = plan.target(index);
   const std::string what = "cannot draw '" + plot.path + "': ";
   const std::string script = find_plot_script();
   if (script.empty()) return what + "scripts/plot_trajectory.py not found (set SBMPO_PLOT_SCRIPT)";
-  const char* py_env = std::getenv("SBMPO_PYTHON");
-  const std::string python = py_env ? py_env : "/usr/bin/python3";
-
-  // Scratch inputs for the script: beside the plot when it is a file, else in $TMPDIR.
-  std::string folder;
-  if (plot.mode == io::OutputMode::Replace) {
-    const auto slash = plot.file.find_last_of('/');
-    folder = slash == std::string::npos ? "." : slash == 0 ? "/" : plot.file.substr(0, slash);
-  } else {
-    const char* tmp = std::getenv("TMPDIR");
-    folder = tmp && *tmp ? tmp : "/tmp";
-  }
-  io::ScratchFile csv, scene_file, image;
+  const std::string folder = scratch_folder(plot);
+  io::ScratchFile csv, scene_file;
   std::string err = csv.create(folder);
   if (err.empty()) err = scene_file.create(folder);
   if (!err.empty()) return what + err;
   if (!write_whole(csv.path(), csv_text) || !write_whole(scene_file.path(), io::json_text(scene)))
     return what + "cannot write its input files in '" + folder + "'";
-
-  io::OutputWriter out;
-  std::string image_path;
-  if (plot.mode == io::OutputMode::Replace) {
-    err = out.open(plot);
-    if (!err.empty()) return err;
-    image_path = out.temp_path();
-  } else {
-    err = image.create(folder);
-    if (!err.empty()) return what + err;
-    image_path = image.path();
-  }
-  std::string fmt = "png";
-  const auto dot = plot.path.find_last_of('.');
-  if (dot != std::string::npos && plot.path.find('/', dot) == std::string::npos) fmt = plot.path.substr(dot + 1);
-  std::string child_err;
-  const int rc = run_captured({python, script, "--csv", csv.path(), "--scene", scene_file.path(), "--out",
-                               image_path, "--format", fmt, "--title", title},
-                              child_err);
-  if (rc != 0) {
-    std::string line = last_line(child_err);
-    if (rc < 0) return what + "cannot start " + python + (line.empty() ? "" : ": " + line);
-    return what + "plot_trajectory.py failed (exit status " + std::to_string(rc) + ")" +
-           (line.empty() ? std::string() : ": " + line);
-  }
-  if (plot.mode == io::OutputMode::Replace) return out.commit();
-  std::string bytes;
-  err = io::read_capped(image_path, std::size_t{1} << 30, io::InputKind::RegularFile, bytes);
-  if (!err.empty()) return what + "cannot read the drawn image: " + err;
-  return io::write_output(plot, bytes);
+  return render(plan, index, "plot_trajectory.py", script,
+                {"--csv", csv.path(), "--scene", scene_file.path(), "--format", plot_format(plot.path), "--title", title});
 }
 
 }  // namespace sbmpo::app

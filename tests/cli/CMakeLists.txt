@@ -5,7 +5,8 @@ if(NOT TARGET sbmpo-plan)
   return()
 endif()
 
-foreach(name test_scenario_parser test_cli_errors test_cli_files test_cli_roundtrip test_cli_closed_loop)
+foreach(name test_scenario_parser test_cli_errors test_cli_files test_cli_roundtrip test_cli_closed_loop
+        test_cli_output_plan)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
     continue()
   endif()

@@ -137,6 +137,7 @@ struct Spawn {
   double signal_after_s = -1.0;  //!< send `signal` this long after the start
   std::function<bool()> signal_when;  //!< ... or as soon as this returns true (polled every 2 ms)
   int signal = 2;
+  std::vector<int> ignored_signals;  //!< set to SIG_IGN before exec (as nohup does for SIGHUP)
   double timeout_s = 60.0;  //!< SIGKILL after this long (code then -9)
 };
 
@@ -173,6 +174,7 @@ inline SpawnResult spawn(const Spawn& s) {
     if (s.gid >= 0 && ::setgid(static_cast<gid_t>(s.gid)) != 0) ::_exit(125);
     if (s.uid >= 0 && ::setuid(static_cast<uid_t>(s.uid)) != 0) ::_exit(125);
     for (const std::string& e : s.env) ::putenv(const_cast<char*>(e.c_str()));
+    for (const int sig : s.ignored_signals) ::signal(sig, SIG_IGN);
     std::vector<char*> argv;
     for (std::string& a : all) argv.push_back(a.data());
     argv.push_back(nullptr);

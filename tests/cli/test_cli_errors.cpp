@@ -280,7 +280,7 @@ TEST(CliBatch, InvalidScenarioGivesRowAndExitTwo) {
   const std::string csv = clitest::slurp(dir.file("res.csv"));
   EXPECT_EQ(csv,
             "scenario,name,status,path_length_m,duration_s,delta_v_mps,planning_time_s,iterations,"
-            "nodes,error\nbad.yaml,,invalid,0,0,0,0,0,0,\"bad.yaml: start.position: expected a "
+            "nodes,error\nbad.yaml,,invalid,,,,,,,\"bad.yaml: start.position: expected a "
             "list of 3 numbers, got 2 elements\"\n");
 }
 

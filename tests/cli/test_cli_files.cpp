@@ -422,9 +422,11 @@ TEST(CliFiles, PlotFailureIsOneLineNotATraceback) {
   s.env = {"SBMPO_PYTHON=" + d.file("fakepy")};
   const auto r = spawn(s);
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err, "sbmpo-plan: cannot draw 'p.png': plot_trajectory.py failed (exit status 1): "
-                   "ModuleNotFoundError: No module named 'matplotlib'\n");
+  // Found before planning (issue 18): nothing is written, the CSV neither.
+  EXPECT_EQ(r.err, "sbmpo-plan: cannot draw 'p.png': " + d.file("fakepy") +
+                       " cannot import matplotlib: ModuleNotFoundError: No module named 'matplotlib'\n");
   EXPECT_FALSE(exists(d.file("p.png")));
+  EXPECT_FALSE(exists(d.file("p.csv")));
   EXPECT_TRUE(no_temporaries(d.path));
 }
 

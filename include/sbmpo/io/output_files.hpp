@@ -22,8 +22,10 @@
 //!    by identity (st_dev, st_ino), files not yet there by their resolved path (canonical folder
 //!    plus name), descriptors by number and by what they point to. Character devices never
 //!    clash (writing to /dev/null twice harms nothing).
-//!  - `install_signal_cleanup()`: on SIGINT, SIGTERM or SIGHUP every temporary still registered
-//!    is removed (or, for an output opened with `keep_on_signal`, cut back to its last complete
+//!  - `install_signal_cleanup()`: on SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1/2, SIGXCPU,
+//!    SIGXFSZ, SIGPIPE, SIGALRM, SIGVTALRM, SIGPROF or SIGPOLL (every catchable signal that
+//!    terminates; a signal the process inherited as ignored stays ignored, so `nohup` works)
+//!    every temporary still registered is removed (a temporary folder with its files) (or, for an output opened with `keep_on_signal`, cut back to its last complete
 //!    write and renamed into place), a registered child process is sent SIGTERM, and the process
 //!    exits with 128 + the signal number. The handler only calls async-signal-safe functions
 //!    (unlink, ftruncate, rename, kill, _exit) on a fixed table of 64 paths, filled with the
@@ -54,13 +56,18 @@
 
 namespace sbmpo::io {
 
-//! Install the SIGINT / SIGTERM / SIGHUP cleanup (see the file comment). Call once, early.
+//! Install the signal cleanup (see the file comment) for every signal of
+//! detail::out::kCleanupSignals that is not inherited as ignored. Call once, early.
 inline void install_signal_cleanup() noexcept {
   (void)detail::out::process_umask();
   struct sigaction sa {};
   sa.sa_handler = &detail::out::on_signal;
   sigfillset(&sa.sa_mask);
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(sig, &sa, nullptr);
+  for (int sig : detail::out::kCleanupSignals) {
+    struct sigaction old {};
+    if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;  // nohup, trap '' ...
+    ::sigaction(sig, &sa, nullptr);
+  }
 }
 
 //! A child process the signal handler should stop (0: none).
@@ -275,16 +282,27 @@ class OutputWriter {
 
   //! Finish: Replace fsyncs and renames the temporary over the file (then fsyncs the folder).
   [[nodiscard]] std::string commit() {
-    namespace d = detail::out;
+    std::string err = finish();
+    if (err.empty()) err = publish();
+    return err;
+  }
+
+  //! The first half of commit(): everything that can fail for a reason of the data (fsync,
+  //! close: a full disk, a quota) but no rename. After it only publish() remains, so a set of
+  //! outputs is finished first and published together (OutputPlan::commit_all).
+  [[nodiscard]] std::string finish() {
     const std::string q = "'" + target_.path + "'";
+    if (finished_) return {};
     if (fd_ < 0) return "cannot write " + q + ": not open";
     if (target_.mode == OutputMode::Descriptor) {
       fd_ = -1;
+      finished_ = true;
       return {};
     }
     if (target_.mode == OutputMode::WriteThrough) {
       const int rc = ::close(fd_);
       fd_ = -1;
+      finished_ = true;
       return rc == 0 ? std::string() : "cannot write " + q + ": " + std::strerror(errno);
     }
     if (::fsync(fd_) != 0 || ::close(fd_) != 0) {
@@ -294,6 +312,17 @@ class OutputWriter {
       return "cannot write " + q + ": " + std::strerror(e);
     }
     fd_ = -1;
+    finished_ = true;
+    return {};
+  }
+
+  //! The second half of commit(): rename the finished temporary over the file.
+  [[nodiscard]] std::string publish() {
+    namespace d = detail::out;
+    const std::string q = "'" + target_.path + "'";
+    if (!finished_) return "cannot write " + q + ": not finished";
+    finished_ = false;
+    if (target_.mode != OutputMode::Replace) return {};
     if (::rename(temp_.c_str(), target_.file.c_str()) != 0) {
       const int e = errno;
       abort();
@@ -318,6 +347,7 @@ class OutputWriter {
     namespace d = detail::out;
     if (target_.mode != OutputMode::Descriptor && fd_ >= 0) ::close(fd_);
     fd_ = -1;
+    finished_ = false;
     if (slot_ >= 0) {
       d::SignalBlock block;
       ::unlink(temp_.c_str());
@@ -337,6 +367,7 @@ class OutputWriter {
   int slot_ = -1;
   std::string temp_;
   long long written_ = 0;
+  bool finished_ = false;
 };
 
 //! A scratch file (e.g. for a child process) in `folder`, removed on destruction and on a signal.

@@ -46,6 +46,7 @@
 #include "sbmpo/spacecraft/attitude.hpp"
 #include "sbmpo/spacecraft/dynamics/model.hpp"
 #include "sbmpo/spacecraft/goal.hpp"
+#include "sbmpo/spacecraft/limits.hpp"
 #include "sbmpo/spacecraft/metrics.hpp"
 #include "sbmpo/spacecraft/params.hpp"
 #include "sbmpo/spacecraft/replanner.hpp"
@@ -100,6 +101,11 @@ struct RunOutcome {
   bool success = false;
   bool in_goal = false;          //!< true final state inside the goal tolerance
   bool collision_free = true;    //!< every state and edge check passed
+  bool obstacle_contact = false; //!< the first failed check was the obstacles' (a collision)
+  bool rule_violation = false;   //!< the first failed check was another rule's (approach rules)
+  //! A status instead of a hang: the options were out of the limits.hpp bounds (replan period,
+  //! refinement) or the run hit kMaxSimulationSteps; nothing was flown past that point.
+  bool aborted = false;
   double first_violation_time_s = -1.0;
   double duration_s = 0.0;
   double delta_v_mps = 0.0;      //!< sum |applied thrust| dt / m along the truth
@@ -112,7 +118,8 @@ struct RunOutcome {
   std::vector<double> cold_latency_s;    //!< cold_probe: planning_time_s of the cold plans
   int cold_unsolved = 0;                 //!< cold_probe: cold plans that found nothing
   bool initial_plan_solved = false;      //!< the t = 0 plan from the estimated start (closed loop)
-  double initial_plan_latency_s = 0.0;
+  bool initial_plan_attempted = false;   //!< a t = 0 plan was made (replan_at_start)
+  double initial_plan_latency_s = 0.0;   //!< its planning_time_s (meaningless unless attempted)
   RunDraws draws;
   // The executed truth: states[i] at times_s[i]; commanded[i] / applied[i] held to times_s[i+1]
   // (the last row's are zero). Body frame controls, N and N m.
@@ -186,6 +193,23 @@ double clearance_of(const C& c, const State& s) noexcept {
   }
 }
 
+//! True when the obstacles (the checker, or the first part of a composite one) reject `s`.
+template <class C>
+bool obstacles_reject(const C& c, const State& s) noexcept {
+  if constexpr (has_first_part<C>::value) return !c.template get<0>().state_valid(s);
+  else return !c.state_valid(s);
+}
+
+template <class C>
+bool edge_ok(const C& c, const State& a, const Control& u, const State& b, double dt) noexcept;
+
+//! True when the obstacles (the checker, or the first part of a composite one) reject the edge.
+template <class C>
+bool obstacles_reject_edge(const C& c, const State& a, const Control& u, const State& b, double dt) noexcept {
+  if constexpr (has_first_part<C>::value) return !edge_ok(c.template get<0>(), a, u, b, dt);
+  else return !edge_ok(c, a, u, b, dt);
+}
+
 template <class C>
 bool edge_ok(const C& c, const State& a, const Control& u, const State& b, double dt) noexcept {
   if constexpr (spacecraft::detail::has_edge_collision_free_u<C>::value) {
@@ -247,7 +271,11 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
 
   // The truth model: no checker (checks are done here), the planner's sub-step rule.
   const SpacecraftModel<NoObstacles, Dynamics> truth(craft, NoObstacles{}, model_options, dynamics);
-  const int refine = std::max(4, opt.refinement);
+  const int refine = std::min(std::max(4, opt.refinement), limits::kMaxRefinement);
+  if (!(opt.replan_every_s >= limits::kMinReplanPeriod_s) && opt.replan) {
+    out.aborted = true;  // a period below the bound would replan without end
+    return out;
+  }
 
   replanner.adopt(nominal);
   const double nominal_end = replanner.end_time_s();
@@ -269,12 +297,18 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
     if (out.collision_free && !truth_checker.state_valid(s)) {
       out.collision_free = false;
       out.first_violation_time_s = ts;
+      out.obstacle_contact = detail::closed_loop::obstacles_reject(truth_checker, s);
+      out.rule_violation = !out.obstacle_contact;
     }
   };
   check_state(x, 0.0);
 
   constexpr double kEps = 1e-9;
-  for (int guard = 0; guard < 10000000; ++guard) {
+  for (long long guard = 0;; ++guard) {
+    if (guard >= limits::kMaxSimulationSteps) {
+      out.aborted = true;
+      break;
+    }
     if (t >= next_replan - kEps) {
       const State est = detail::closed_loop::perturb(
           x, gaussian3(g, d.navigation_position_m), gaussian3(g, d.navigation_velocity_mps),
@@ -289,6 +323,7 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
       }
       const auto& r = replanner.replan(est, t, budget);
       if (initial) {
+        out.initial_plan_attempted = true;
         out.initial_plan_solved = r.solved();
         out.initial_plan_latency_s = r.planning_time_s;
       } else {
@@ -317,7 +352,9 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
       continue;
     }
     const Control ua = applied_control(w, uc);
-    const int n = refine * truth.substeps_for(x, dt);
+    // int64 product, capped: refinement x sub-steps cannot overflow (limits.hpp).
+    const long long n_wide = static_cast<long long>(refine) * static_cast<long long>(truth.substeps_for(x, dt));
+    const int n = static_cast<int>(std::min<long long>(std::max<long long>(n_wide, 1), limits::kMaxTruthSubsteps));
     const double h = dt / n;
     for (int k = 0; k < n; ++k) {
       record(x, t, uc, ua);
@@ -327,6 +364,8 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
       if (out.collision_free && !detail::closed_loop::edge_ok(truth_checker, x, ua, nx, nt - t)) {
         out.collision_free = false;
         out.first_violation_time_s = t;
+        out.obstacle_contact = detail::closed_loop::obstacles_reject_edge(truth_checker, x, ua, nx, nt - t);
+        out.rule_violation = !out.obstacle_contact;
       }
       x = nx;
       t = nt;
@@ -337,7 +376,7 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
   out.duration_s = t;
   out.final_errors = goal.errors(x);
   out.in_goal = x.allFinite() && goal.contains(x);
-  out.success = out.in_goal && out.collision_free;
+  out.success = out.in_goal && out.collision_free && !out.aborted;
   return out;
 }
 
@@ -366,10 +405,14 @@ inline Spread spread(const std::vector<double>& v) {
 
 //! A campaign's statistics over its runs.
 struct CampaignSummary {
-  int runs = 0, successes = 0, in_goal = 0, collisions = 0;
+  int runs = 0, successes = 0, in_goal = 0;
+  int collisions = 0;       //!< runs whose truth touched an obstacle
+  int rule_violations = 0;  //!< runs whose truth broke another rule of the checker (approach), no contact
+  int aborted = 0;          //!< runs stopped by a limits.hpp bound
   Spread delta_v_mps, position_error_m, velocity_error_mps, attitude_error_rad, rate_error_radps;
   Spread replans_per_run, replan_latency_s, duration_s, initial_plan_latency_s;
   int replans_unsolved = 0, replans_warm = 0, replans_total = 0, initial_plans_unsolved = 0;
+  int initial_plans = 0;  //!< runs that planned at t = 0 (replan_at_start)
   double worst_clearance_m = std::numeric_limits<double>::infinity();
   double success_rate() const noexcept { return runs > 0 ? static_cast<double>(successes) / runs : 0.0; }
 };
@@ -381,12 +424,17 @@ inline CampaignSummary summarize(const std::vector<RunOutcome>& runs) {
     ++s.runs;
     s.successes += r.success ? 1 : 0;
     s.in_goal += r.in_goal ? 1 : 0;
-    s.collisions += r.collision_free ? 0 : 1;
+    s.collisions += (!r.collision_free && !r.rule_violation) ? 1 : 0;  // unclassified counts as contact
+    s.rule_violations += (!r.collision_free && r.rule_violation) ? 1 : 0;
+    s.aborted += r.aborted ? 1 : 0;
     s.replans_unsolved += r.replans_unsolved;
     s.replans_warm += r.replans_warm;
     s.replans_total += r.replans;
-    s.initial_plans_unsolved += (r.initial_plan_latency_s > 0.0 && !r.initial_plan_solved) ? 1 : 0;
-    init.push_back(r.initial_plan_latency_s);
+    s.initial_plans_unsolved += (r.initial_plan_attempted && !r.initial_plan_solved) ? 1 : 0;
+    if (r.initial_plan_attempted) {
+      init.push_back(r.initial_plan_latency_s);
+      ++s.initial_plans;
+    }
     s.worst_clearance_m = std::min(s.worst_clearance_m, r.min_clearance_m);
     dv.push_back(r.delta_v_mps);
     pe.push_back(r.final_errors.position_m);
