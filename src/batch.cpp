@@ -11,7 +11,6 @@
 #include <map>
 #include <new>
 #include <string>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -126,10 +125,7 @@ int run_batch(const BatchArgs& a) {
     }
   };
   const int n_threads = std::max(1, std::min<int>(a.jobs, static_cast<int>(mine.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n_threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  run_on_threads(n_threads, worker);
   clear_counter_line(show);
   std::string err = write_error;
   if (err.empty()) err = plan.commit_all();

@@ -18,7 +18,6 @@
 #include <mutex>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <sys/stat.h>
@@ -205,12 +204,13 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   if (std::string err = folder.create(); !err.empty()) return out_dir.fail_with("sbmpo-plan: " + err);
   if (std::string err = plan.open_stream(i_runs); !err.empty()) return out_dir.fail_with("sbmpo-plan: " + err);
   io::OutputWriter& runs_writer = plan.writer(i_runs);
-  std::string first_error = runs_writer.write(io::kRunsHeader);
+  std::string first_error;                                     // workers' errors (error_mutex)
+  std::string write_error = runs_writer.write(io::kRunsHeader);  // runs.csv's (the rows' lock)
   std::uint64_t runs_digest = io::fnv1a64(io::kRunsHeader);
   int succeeded = 0;
   const bool show = !a.quiet && ::isatty(2);
   OrderedRows<RunRow> rows(mine.size(), [&](RunRow& r, std::size_t done) {
-    if (first_error.empty()) first_error = runs_writer.write(r.line);
+    if (write_error.empty()) write_error = runs_writer.write(r.line);
     runs_digest = io::fnv1a64(r.line, runs_digest);
     succeeded += r.success ? 1 : 0;
     counter_line(show, "sbmpo-plan closed loop: " + std::to_string(done) + "/" + std::to_string(mine.size()) +
@@ -275,13 +275,14 @@ int run_closed_loop(const ClosedLoopArgs& a) {
       fly(*planner.free_space(), sc::FreeSpace{});
   };
   const int n_threads = std::max(1, std::min<int>(a.jobs, static_cast<int>(mine.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n_threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  run_on_threads(n_threads, worker);
   clear_counter_line(show);
-  if (!first_error.empty())
+  if (first_error.empty()) first_error = write_error;
+  if (!first_error.empty()) {
+    plan.abort_all();
+    folder.discard();
     return out_dir.fail_with(first_error.rfind(s.file, 0) == 0 ? first_error : "sbmpo-plan: " + first_error);
+  }
   const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
 
   std::vector<sc::RunOutcome> outcomes;

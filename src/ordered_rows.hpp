@@ -8,6 +8,7 @@
 #include <functional>
 #include <mutex>
 #include <optional>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -36,5 +37,15 @@ class OrderedRows {
   std::function<void(Row&, std::size_t)> emit_;
   std::size_t next_ = 0, done_ = 0;
 };
+
+//! Run `worker` on `n` threads (this one included) and wait for all of them; returns n.
+template <class F>
+int run_on_threads(int n, F&& worker) {
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  return n;
+}
 
 }  // namespace sbmpo::app

@@ -125,6 +125,19 @@ inline RunResult run_plan_exe(const std::vector<std::string>& args, const std::s
 
 namespace clitest {
 
+//! A scenario that plans for seconds (a closed cage, a large node budget): about 3 s to allocate
+//! the node pool, then several seconds of search.
+inline const char* const kSlowScenario =
+    "name: slow\nstart:\n  position: [-30.0, 0.0, 0.0]\ngoal:\n  position: [0.0, 0.0, 0.0]\n"
+    "obstacles:\n"
+    "  - box: {center: [-6.0, 0.0, 0.0], size: [1.0, 13.0, 13.0]}\n"
+    "  - box: {center: [6.0, 0.0, 0.0], size: [1.0, 13.0, 13.0]}\n"
+    "  - box: {center: [0.0, -6.0, 0.0], size: [13.0, 1.0, 13.0]}\n"
+    "  - box: {center: [0.0, 6.0, 0.0], size: [13.0, 1.0, 13.0]}\n"
+    "  - box: {center: [0.0, 0.0, -6.0], size: [13.0, 13.0, 1.0]}\n"
+    "  - box: {center: [0.0, 0.0, 6.0], size: [13.0, 13.0, 1.0]}\n"
+    "planner: {max_iterations: 100000000, max_nodes: 800000, time_budget_s: 60.0}\n";
+
 //! How to run the binary for the hostile-input tests (fork + exec, so limits and users apply).
 struct Spawn {
   std::vector<std::string> args;

@@ -29,18 +29,7 @@ using clitest::spit;
 const char* const kMinimal = "start:\n  position: [-20, 10, 5]\ngoal:\n  position: [0, 0, 0]\n";
 const char* const kHeader = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,ux,uy,uz,taux,tauy,tauz\n";
 
-//! A scenario that plans for seconds (a closed cage, a large node budget): about 3 s to allocate
-//! the node pool, then several seconds of search.
-const char* const kSlow =
-    "name: slow\nstart:\n  position: [-30.0, 0.0, 0.0]\ngoal:\n  position: [0.0, 0.0, 0.0]\n"
-    "obstacles:\n"
-    "  - box: {center: [-6.0, 0.0, 0.0], size: [1.0, 13.0, 13.0]}\n"
-    "  - box: {center: [6.0, 0.0, 0.0], size: [1.0, 13.0, 13.0]}\n"
-    "  - box: {center: [0.0, -6.0, 0.0], size: [13.0, 1.0, 13.0]}\n"
-    "  - box: {center: [0.0, 6.0, 0.0], size: [13.0, 1.0, 13.0]}\n"
-    "  - box: {center: [0.0, 0.0, -6.0], size: [13.0, 13.0, 1.0]}\n"
-    "  - box: {center: [0.0, 0.0, 6.0], size: [13.0, 13.0, 1.0]}\n"
-    "planner: {max_iterations: 100000000, max_nodes: 800000, time_budget_s: 60.0}\n";
+const char* const kSlow = clitest::kSlowScenario;
 
 struct stat stat_of(const std::string& p) {
   struct stat st {};

@@ -32,17 +32,7 @@ const char* const kGood = "name: good\nstart:\n  position: [-20, 10, 5]\ngoal:\n
 const char* const kMeshScenario =
     "name: rocky\nstart:\n  position: [-20, 10, 5]\ngoal:\n  position: [0, 0, 0]\n"
     "obstacles:\n  - mesh: {file: meshes/rock.obj, position: [-10.0, 30.0, 0.0]}\n";
-// A search that runs for seconds (a closed cage, a large node budget).
-const char* const kSlow =
-    "name: slow\nstart:\n  position: [-30.0, 0.0, 0.0]\ngoal:\n  position: [0.0, 0.0, 0.0]\n"
-    "obstacles:\n"
-    "  - box: {center: [-6.0, 0.0, 0.0], size: [1.0, 13.0, 13.0]}\n"
-    "  - box: {center: [6.0, 0.0, 0.0], size: [1.0, 13.0, 13.0]}\n"
-    "  - box: {center: [0.0, -6.0, 0.0], size: [13.0, 1.0, 13.0]}\n"
-    "  - box: {center: [0.0, 6.0, 0.0], size: [13.0, 1.0, 13.0]}\n"
-    "  - box: {center: [0.0, 0.0, -6.0], size: [13.0, 13.0, 1.0]}\n"
-    "  - box: {center: [0.0, 0.0, 6.0], size: [13.0, 13.0, 1.0]}\n"
-    "planner: {max_iterations: 100000000, max_nodes: 200000, time_budget_s: 60.0}\n";
+const char* const kSlow = clitest::kSlowScenario;
 const char* const kCampaign = R"(name: cl-test
 start:
   position: [-101.0, -87.5, -111.2]
