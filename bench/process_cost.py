@@ -13,7 +13,10 @@ planning time from the JSON summary):
   - a batch of 40 scenarios (paper (b) with seeds 1..40, `sbmpo-plan batch --jobs 1`): the
     per-scenario overhead, (wall - sum of planning times) / 40 (target: <= 5 ms);
   - peak RSS against the nodes a plan stores: the no-solution scenario with max_nodes swept,
-    written as a table and, with --plot, a PNG.
+    written as a table and, with --plot, a PNG;
+  - big inputs (issue 18; --big, or --only-big for this section alone): the peak RSS of a
+    scenario with 300 000 spheres (its YAML size beside it; target <= 200 MB) and of open-loop
+    campaigns of 2 000 and 20 000 runs (memory must not grow with the runs).
 Writes a Markdown section to --out (the build folder by default; scripts copy it into
 bench/RESULTS.md), and prints it.
 """
@@ -74,18 +77,62 @@ def scenario_with(tmp, base, name, planner_lines):
     return path
 
 
+def big_inputs(exe, tmp):
+    """Peak RSS of 300 000 spheres and of 2 000- and 20 000-run open-loop campaigns."""
+    out = []
+    n = 300000
+    path = os.path.join(tmp, "spheres.yaml")
+    with open(path, "w", encoding="utf-8") as f:
+        f.write("name: spheres\nstart: {position: [-20, 10, 5]}\ngoal: {position: [0, 0, 0]}\n"
+                "planner: {max_iterations: 50, time_budget_s: 600}\nobstacles:\n")
+        for i in range(n):  # a lattice far from the path (z from 1000 m up)
+            f.write("- sphere: {center: [%d, %d, %d], radius: 0.4}\n" % (i % 100, (i // 100) % 100, 1000 + i // 10000))
+    size = os.path.getsize(path)
+    wall, rss, rc, _ = run([exe, path, "--out", os.path.join(tmp, "s.csv"), "--quiet"])
+    out += ["| input | YAML size (MB) | peak RSS (MB) | RSS / YAML | wall (s) | exit |", "|---|---|---|---|---|---|",
+            f"| {n} spheres | {size / 2**20:.1f} | {rss / 2**20:.0f} | {rss / size:.0f}x | {wall:.1f} | {rc} |", ""]
+    base = os.path.join(SCEN, "paper-uncluttered.yaml")
+    with open(base, encoding="utf-8") as f:
+        text = f.read()
+    rows = []
+    for runs in (2000, 20000):
+        cpath = os.path.join(tmp, f"campaign{runs}.yaml")
+        with open(cpath, "w", encoding="utf-8") as f:
+            f.write(text.rstrip("\n") + f"\nclosed_loop:\n  runs: {runs}\n  seed: 1\n  replan_every_s: 30.0\n"
+                    "  dispersions: {start_position_m: 1.0, thrust_scale: 0.02}\n")
+        wall, rss, rc, _ = run([exe, cpath, "--closed-loop", "--open-loop", "--out", os.path.join(tmp, f"c{runs}"),
+                                "--jobs", "2", "--quiet"])
+        rows.append(f"| {runs} | {rss / 2**20:.0f} | {wall:.0f} | {rc} |")
+    out += ["Open-loop campaigns of paper (a) (`--closed-loop --open-loop --jobs 2`):", "",
+            "| runs | peak RSS (MB) | wall (s) | exit |", "|---|---|---|---|"] + rows
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--exe", default=os.path.join(ROOT, "build", "src", "sbmpo-plan"))
     ap.add_argument("--repeats", type=int, default=15)
     ap.add_argument("--out", default=os.path.join(ROOT, "build", "bench-results", "process_cost.md"))
     ap.add_argument("--plot", default=None)
+    ap.add_argument("--big", action="store_true", help="also measure the big inputs (issue 18)")
+    ap.add_argument("--only-big", action="store_true", help="measure the big inputs only")
     a = ap.parse_args()
     if not os.path.isfile(a.exe):
         sys.exit(f"process_cost: {a.exe}: no such executable (build sbmpo-plan first)")
     lines = ["## Process cost (issue 8, section 1)", "",
              f"`/usr/bin/python3 bench/process_cost.py --exe {os.path.relpath(a.exe, ROOT)} --repeats {a.repeats}`"
              + (" --plot ..." if a.plot else ""), ""]
+    if a.only_big:
+        lines = ["## Process cost: big inputs (issue 18)", "",
+                 f"`/usr/bin/python3 bench/process_cost.py --exe {os.path.relpath(a.exe, ROOT)} --only-big`", ""]
+        with tempfile.TemporaryDirectory(prefix="sbmpo-cost-") as tmp:
+            lines += big_inputs(a.exe, tmp)
+        text = "\n".join(lines) + "\n"
+        os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
+        with open(a.out, "w", encoding="utf-8") as f:
+            f.write(text)
+        print(text)
+        return
     with tempfile.TemporaryDirectory(prefix="sbmpo-cost-") as tmp:
         rows = []
         for label, yaml, target in (
@@ -147,6 +194,8 @@ def main():
             os.makedirs(os.path.dirname(os.path.abspath(a.plot)), exist_ok=True)
             fig.savefig(a.plot, dpi=120)
             lines += ["", f"Plot: `{os.path.relpath(a.plot, ROOT)}`."]
+        if a.big:
+            lines += [""] + big_inputs(a.exe, tmp)
     text = "\n".join(lines) + "\n"
     os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
     with open(a.out, "w", encoding="utf-8") as f:

@@ -34,6 +34,7 @@ inline const char* approach_rule_key(spacecraft::ApproachRule r) noexcept {
     case spacecraft::ApproachRule::KeepOut: return "approach.keep_out_sphere";
     case spacecraft::ApproachRule::Plume: return "approach.plume";
     case spacecraft::ApproachRule::PassiveSafety: return "approach.passive_safety";
+    case spacecraft::ApproachRule::InvalidRules:
     case spacecraft::ApproachRule::None: break;
   }
   return "approach";
@@ -48,6 +49,10 @@ inline void check_start_approach(const io::LoadedScenario& s) {
   sc::ApproachCheckOptions exact;
   exact.cone_margin_rad = exact.speed_margin_mps = exact.distance_margin_m = exact.plume_margin_rad = 0.0;
   const sc::ApproachConstraints a = sc::make_approach_constraints(p, exact);
+  if (const char* bad = a.invalid_rule())  // the library's bounds (limits.hpp), beyond the reader's
+    throw io::ScenarioError(s.file, std::string("approach.") + bad,
+                            "outside what the library accepts (passive_safety.horizon_s at most " +
+                                io::detail::yaml::num(sc::limits::kMaxPassiveSafetyHorizon_s) + " s)");
   const sc::ApproachRule r = a.first_violation(p.start);
   if (r == sc::ApproachRule::None) return;
   const Eigen::Vector3d pos = p.start.segment<3>(sc::kPos), vel = p.start.segment<3>(sc::kVel);

@@ -3,6 +3,7 @@
 //! Generic goal regions (meet the Goal interface of concepts.hpp).
 
 #include <array>
+#include <cstddef>
 #include <cmath>
 
 namespace sbmpo {
@@ -19,15 +20,16 @@ struct ComponentToleranceGoal {
   //! Add the requirement |x[i] - value| <= tol. Returns *this for chaining.
   ComponentToleranceGoal& require(int i, double value, double tol) noexcept {
     if (count < MaxComponents) {
-      index[count] = i;
-      target[count] = value;
-      tolerance[count] = tol;
+      const auto c = static_cast<std::size_t>(count);
+      index[c] = i;
+      target[c] = value;
+      tolerance[c] = tol;
       ++count;
     }
     return *this;
   }
   bool contains(const State& x) const noexcept {
-    for (int j = 0; j < count; ++j)
+    for (std::size_t j = 0; j < static_cast<std::size_t>(count); ++j)
       if (!(std::fabs(static_cast<double>(x[index[j]]) - target[j]) <= tolerance[j])) return false;
     return true;
   }

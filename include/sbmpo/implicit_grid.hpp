@@ -42,7 +42,7 @@ class ImplicitGrid {
   static constexpr std::size_t kInitialSlots = 1024;
 
   //! Set the keyed dimensions and their cell sizes. False (nothing changed) if invalid.
-  bool configure(int dims, const int* index, const double* resolution) noexcept {
+  [[nodiscard]] bool configure(int dims, const int* index, const double* resolution) noexcept {
     if (dims < 1 || dims > kMaxGridDims) return false;
     for (int j = 0; j < dims; ++j)
       if (!(resolution[j] > 0.0) || !std::isfinite(resolution[j]) || index[j] < 0) return false;
@@ -56,7 +56,7 @@ class ImplicitGrid {
 
   //! Reserve room for `max_cells` occupied cells. False when the memory cannot be had (the grid
   //! then holds nothing and must not be used).
-  bool reserve(std::size_t max_cells) noexcept {
+  [[nodiscard]] bool reserve(std::size_t max_cells) noexcept {
     std::size_t slots = kInitialSlots;
     while (slots < 2 * max_cells) slots <<= 1;
     const bool fresh = slots_[0].capacity() < slots || slots_[1].capacity() < slots;
@@ -167,7 +167,7 @@ class ImplicitGrid {
   //! A new cell may make the table grow, after which k is probed again with `key_of`.
   //! Returns false when the slot is empty and the table already holds max_cells cells.
   template <class KeyOf>
-  bool set(std::size_t slot, const CellKey& k, std::uint32_t node, const KeyOf& key_of) noexcept {
+  [[nodiscard]] bool set(std::size_t slot, const CellKey& k, std::uint32_t node, const KeyOf& key_of) noexcept {
     Slot* t = table();
     if (t[slot].epoch != epoch_) {
       if (size_ >= max_cells_) return false;
@@ -187,12 +187,16 @@ class ImplicitGrid {
   //! Store `node` as the occupant of cell k, replacing any previous occupant.
   //! Returns false when the table already holds max_cells cells and k is new.
   template <class KeyOf>
-  bool assign(const CellKey& k, std::uint32_t node, const KeyOf& key_of) noexcept {
+  [[nodiscard]] bool assign(const CellKey& k, std::uint32_t node, const KeyOf& key_of) noexcept {
     return set(probe(k, key_of), k, node, key_of);
   }
 
   //! Write every page of the reserved slot arrays (see detail::Buffer::prefault).
-  bool prefault(bool lock) noexcept { return slots_[0].prefault(lock) & slots_[1].prefault(lock); }
+  [[nodiscard]] bool prefault(bool lock) noexcept {
+    const bool a = slots_[0].prefault(lock);  // both, whatever the first returns
+    const bool b = slots_[1].prefault(lock);
+    return a && b;
+  }
 
  private:
   struct Slot {

@@ -22,7 +22,7 @@ class OpenList {
 
   //! Reserve room for `capacity` entries. The only call that allocates; false when the memory
   //! cannot be had.
-  bool reserve(std::size_t capacity) noexcept {
+  [[nodiscard]] bool reserve(std::size_t capacity) noexcept {
     if (!heap_.reserve(capacity, false)) {
       capacity_ = size_ = 0;
       return false;
@@ -31,7 +31,7 @@ class OpenList {
     size_ = 0;
     return true;
   }
-  bool prefault(bool lock) noexcept { return heap_.prefault(lock); }
+  [[nodiscard]] bool prefault(bool lock) noexcept { return heap_.prefault(lock); }
   void clear() noexcept { size_ = 0; }
   bool empty() const noexcept { return size_ == 0; }
   std::size_t size() const noexcept { return size_; }

@@ -35,6 +35,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <new>
 #include <type_traits>
 #include <vector>
@@ -49,6 +50,19 @@
 #include "sbmpo/samplers.hpp"
 
 namespace sbmpo {
+
+namespace detail {
+template <class T, class = void>
+struct has_static_zero : std::false_type {};
+template <class T>
+struct has_static_zero<T, std::void_t<decltype(T::Zero())>> : std::true_type {};
+//! A Goal with `const char* validate() const` (nullptr when usable).
+template <class T, class = void>
+struct has_validate : std::false_type {};
+template <class T>
+struct has_validate<T, std::void_t<decltype(static_cast<const char*>(std::declval<const T&>().validate()))>>
+    : std::true_type {};
+}  // namespace detail
 
 //! Passed to the optional progress callback about every `progress_interval` expansions and at
 //! every improvement of the incumbent.
@@ -87,7 +101,7 @@ class Planner {
         sampler_(std::move(sampler)),
         connector_(std::move(connector)),
         grid_policy_(std::move(grid_policy)) {
-    set_params(params);
+    (void)set_params(params);  // the status stays readable: invalid_parameter(), and plan() refuses
   }
   Planner(const Planner&) = delete;
   Planner& operator=(const Planner&) = delete;
@@ -97,7 +111,7 @@ class Planner {
   //! the memory cannot be had. Until a later call returns Ok the planner refuses to plan. Memory
   //! already reserved is kept and reused when the new capacities fit in it. The only call that
   //! allocates.
-  Status set_params(const Params& p) noexcept {
+  [[nodiscard]] Status set_params(const Params& p) noexcept {
     invalid_ = "not configured";  // unusable until everything below succeeded
     params_ = p;
     if (const char* bad = validate(p)) {
@@ -112,15 +126,25 @@ class Planner {
     const std::size_t path_cap =
         std::min<std::size_t>(n, static_cast<std::size_t>(p.max_iterations) + 1) + 1 +
         static_cast<std::size_t>(kMaxConnectSegments);
-    bool ok = pool_.reserve(n, false) && open_.reserve(n) && grid_.reserve(n);
+    const std::size_t samples = static_cast<std::size_t>(p.samples_per_expansion);
+    bool ok = pool_.reserve(n, false) && open_.reserve(n) && grid_.reserve(n) && seg_.reserve(1, true) &&
+              batch_.reserve(samples, false);
+    if (ok)
+      for (std::size_t i = 0; i < samples; ++i) ::new (static_cast<void*>(&batch_[i])) Child{};
+    // The result vectors: std::vector::reserve cannot report a failure without exceptions (it
+    // aborts), so the memory is first asked for from malloc and given back; only when that
+    // succeeded are the vectors reserved. With exceptions on, a failure there is caught too.
+    ok = ok && probe_memory(result_bytes(path_cap));
 #if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
-    try {
-      reserve_vectors(path_cap, static_cast<std::size_t>(p.samples_per_expansion));
-    } catch (...) {
-      ok = false;
+    if (ok) {
+      try {
+        reserve_vectors(path_cap);
+      } catch (...) {
+        ok = false;
+      }
     }
 #else
-    reserve_vectors(path_cap, static_cast<std::size_t>(p.samples_per_expansion));
+    if (ok) reserve_vectors(path_cap);
 #endif
     if (!ok) {
       invalid_ = "memory";
@@ -132,7 +156,7 @@ class Planner {
 
   //! Write every page of the reserved search memory (and with `lock`, mlock it), so that the
   //! first plan runs as fast as later ones. Returns false when locking was refused.
-  bool prefault(bool lock = false) noexcept {
+  [[nodiscard]] bool prefault(bool lock = false) noexcept {
     bool ok = pool_.prefault(lock);
     ok &= grid_.prefault(lock);
     ok &= open_.prefault(lock);
@@ -141,9 +165,13 @@ class Planner {
 
   //! The goal every plan() aims at, kept here and only here; a heuristic and a connector with a
   //! `set_goal(const Goal&)` member receive it too (to precompute from it).
+  //! A goal whose `validate()` (when the Goal type has one) names a field is kept but refused:
+  //! plan() then returns InvalidParameters with invalid_parameter = that field.
   void set_goal(const Goal& goal) noexcept {
     goal_ = goal;
     has_goal_ = true;
+    goal_invalid_ = nullptr;
+    if constexpr (detail::has_validate<Goal>::value) goal_invalid_ = goal.validate();
     if constexpr (detail::has_set_goal<Heuristic, Goal>::value) heuristic_.set_goal(goal);
     if constexpr (detail::has_set_goal<Connector, Goal>::value) connector_.set_goal(goal);
   }
@@ -171,6 +199,15 @@ class Planner {
   //! allocation): a replanning loop's latency budget.
   void set_time_budget_s(double budget_s) noexcept {
     params_.time_budget_s = std::isfinite(budget_s) && budget_s > 0.0 ? budget_s : 0.0;
+  }
+
+  //! The clock plan() reads (time budget, planning_time_s, progress), s on any monotonic scale:
+  //! `clock(user)`. nullptr: std::chrono::steady_clock. Flight code passes its own (an RTOS tick,
+  //! a simulated clock); it is called once per expansion when a budget is set, and must not block.
+  using ClockFn = double (*)(void* user);
+  void set_clock(ClockFn clock, void* user = nullptr) noexcept {
+    clock_ = clock;
+    clock_user_ = user;
   }
 
   //! Optional cancel flag, read before every expansion: when it reads true, plan() stops with
@@ -224,268 +261,313 @@ class Planner {
                     std::is_trivially_destructible<Control>::value,
                 "State and Control must be trivially destructible (fixed-size vectors are)");
 
+  //! The mutable state of one run(): a member, not locals, so that run() is a short loop of
+  //! named steps (each under ~60 lines) and none of it is on the stack.
+  struct Search {
+    double t0 = 0.0;                  //!< now_s() at the start
+    double w = 1.0, w_final = 1.0;    //!< the heuristic weight, and where the anytime schedule ends
+    std::uint32_t best = 0;           //!< lowest h seen: the best partial path
+    Status stop = Status::OpenListExhausted;
+    bool proven = false;
+    std::int64_t improve_deadline = 0;  //!< iterations at which improvement stops
+    bool restart = false;               //!< set by on_found(): start the search over (restarting A*)
+    std::int64_t stored = 0;            //!< nodes stored before the last restart
+  };
+
   //! The planning loop behind plan() and plan_warm().
   const ResultType& run(const State& start, const Control* warm_u, const double* warm_dt,
                         int warm_n) noexcept {
-    const auto t0 = std::chrono::steady_clock::now();
-    ResultType& r = result_;
+    s_ = Search{};
+    s_.t0 = now_s();
     reset_result();
-    if (invalid_ != nullptr || !has_goal_) {
+    if (!usable_call(start)) return result_;
+    begin_search(start);
+    const auto found = [this](std::uint32_t node, int segments, double total) noexcept {
+      return on_found(node, segments, total);
+    };
+    if (goal_.contains(start)) {
+      found(0, 0, 0.0);
+      s_.proven = true;  // nothing is cheaper than standing still at zero cost
+    } else if (warm_n > 0 && warm_u != nullptr && warm_dt != nullptr) {
+      seed_chain(warm_u, warm_dt, warm_n, s_.w, found);
+    }
+    u_ = zero_control();
+    while (!s_.proven) {
+      if (s_.restart && improving()) restart_search(start);
+      if (should_stop()) break;
+      report_progress();
+      // Step 1: select the vertex with the lowest f.
+      const OpenList::Entry top = open_.pop();
+      if (!select(top.node)) continue;
+      if constexpr (kHasConnector) {
+        if (params_.connect_every > 0 && (result_.iterations - 1) % params_.connect_every == 0) {
+          try_connect(top.node, found);
+          if (s_.restart) continue;
+        }
+      }
+      // Steps 2-5.
+      if (!store_children(top.node, generate_children(top.node))) {
+        s_.stop = Status::NodeLimit;
+        break;
+      }
+    }
+    finish_run();
+    return result_;
+  }
+
+  //! The checks before any search: parameters, goal, start. False (with the status set) when
+  //! the call cannot plan.
+  bool usable_call(const State& start) noexcept {
+    ResultType& r = result_;
+    if (invalid_ != nullptr || !has_goal_ || goal_invalid_ != nullptr) {
       r.status = Status::InvalidParameters;
-      r.invalid_parameter = invalid_ != nullptr ? invalid_ : "goal";
-      return r;
+      r.invalid_parameter = invalid_ != nullptr ? invalid_ : goal_invalid_ != nullptr ? goal_invalid_ : "goal";
+      return false;
     }
     if (!start_is_finite(start) || !model_.is_valid(start)) {
       r.status = Status::InvalidStart;
-      r.planning_time_s = seconds_since(t0);
-      return r;
+      r.planning_time_s = seconds_since(s_.t0);
+      return false;
     }
+    return true;
+  }
 
+  //! A fresh graph: the seeds reset, the grid and the open list empty, the root stored.
+  void begin_search(const State& start) noexcept {
     const Params& p = params_;
-    double w = p.heuristic_weight;
-    const double w_final = p.final_weight < w ? p.final_weight : w;
-    const int n_samples = p.samples_per_expansion;
-    const std::uint32_t max_nodes = static_cast<std::uint32_t>(p.max_nodes);
-    const bool timed = p.time_budget_s > 0.0;
-
+    s_.w = p.heuristic_weight;
+    s_.w_final = p.final_weight < s_.w ? p.final_weight : s_.w;
     sampler_.reset(p.seed);
     if constexpr (detail::has_reset<Connector>::value) connector_.reset(p.seed);
     grid_.clear();
     open_.clear();
     incumbent_ = Incumbent{};
-
     count_ = 0;
-    Node& root = new_node(start, Control{}, 0.0, 0.0, ImplicitGrid::kNone, 0);
-    const auto key_of = [this](std::uint32_t id) noexcept { return key_for(pool_[id].x); };
-    grid_.assign(key_for(start), 0, key_of);
-    open_.push({w * root.h, root.h, 0});
-    r.cost_lower_bound = root.h;
+    Node& root = new_node(start, zero_control(), 0.0, 0.0, ImplicitGrid::kNone, 0);
+    (void)grid_.assign(key_for(start), 0, key_of_fn());  // an empty grid has room for the root
+    open_.push({s_.w * root.h, root.h, 0});
+    result_.cost_lower_bound = root.h;
+  }
 
-    std::uint32_t best = 0;  // lowest h seen: the best partial path
-    Status stop = Status::OpenListExhausted;
-    bool proven = false;
-    std::int64_t improve_deadline = 0;  // iterations at which improvement stops
-    bool restart = false;               // set by found(): start the search over (restarting A*)
-    std::int64_t stored = 0;            // nodes stored before the last restart
+  //! Restarting weighted A* (Richter, Thayer & Ruml, ICAPS 2010): forget the graph and search
+  //! again from the root with the lower weight, pruning by the incumbent's cost. The incumbent's
+  //! path is already in the result.
+  void restart_search(const State& start) noexcept {
+    s_.restart = false;
+    s_.stored += count_;
+    count_ = 0;
+    s_.best = 0;
+    grid_.clear();
+    open_.clear();
+    Node& rt = new_node(start, zero_control(), 0.0, 0.0, ImplicitGrid::kNone, 0);
+    (void)grid_.assign(key_for(start), 0, key_of_fn());  // an empty grid has room for the root
+    open_.push({s_.w * rt.h, rt.h, 0});
+  }
 
-    const auto found = [&](std::uint32_t node, int segments, double total) noexcept {
-      if (incumbent_.node != ImplicitGrid::kNone && !(total < incumbent_.cost)) return false;
-      incumbent_.node = node;
-      incumbent_.cost = total;
-      incumbent_.segments = segments;
-      if (segments > 0) {
-        for (int i = 0; i < segments; ++i) {
-          inc_u_[i] = conn_u_[i];
-          inc_dt_[i] = conn_dt_[i];
-          inc_x_[i] = conn_x_[i];
-        }
-      }
-      // The incumbent's path goes into the result at once, so that the search may forget its
-      // nodes (restart) and still return it.
-      extract_path(node, segments);
-      r.cost = total;
-      const double now = seconds_since(t0);
-      if (r.first_solution_time_s < 0.0) {
-        r.first_solution_time_s = now;
-        r.first_solution_iterations = r.iterations;
-        improve_deadline = r.iterations + p.improve_iterations;
-      }
-      record_improvement(Improvement{now, total, r.iterations});
-      if (progress_ != nullptr)
-        progress_(Progress{r.iterations, static_cast<std::int64_t>(count_), pool_[best].h, now,
-                           total},
-                  progress_user_);
-      // Anytime schedule: lower the weight, then re-key the open list or restart the search.
-      if (w > w_final) {
-        w = w_final + 0.5 * (w - w_final);
-        if (w - w_final < 1e-3) w = w_final;
-        if (!p.restart_on_improvement) rekey(w);
-      }
-      restart = p.restart_on_improvement;
-      return true;
-    };
-    const auto improving = [&]() noexcept {
-      return p.improve_until_time_budget || p.improve_iterations > 0;
-    };
+  bool improving() const noexcept { return params_.improve_until_time_budget || params_.improve_iterations > 0; }
+  bool have_incumbent() const noexcept { return incumbent_.node != ImplicitGrid::kNone; }
+  auto key_of_fn() const noexcept {
+    return [this](std::uint32_t id) noexcept { return key_for(pool_[id].x); };
+  }
 
-    if (goal_.contains(start)) {
-      found(0, 0, 0.0);
-      proven = true;  // nothing is cheaper than standing still at zero cost
-    } else if (warm_n > 0 && warm_u != nullptr && warm_dt != nullptr) {
-      seed_chain(warm_u, warm_dt, warm_n, w, found);
+  //! A new incumbent (node `node`, plus `segments` trailing segments in conn_*, at cost
+  //! `total`) when it is cheaper than the one there is: its path goes into the result, the
+  //! anytime schedule lowers the weight. Returns whether it was taken.
+  [[nodiscard]] bool on_found(std::uint32_t node, int segments, double total) noexcept {
+    ResultType& r = result_;
+    const Params& p = params_;
+    if (have_incumbent() && !(total < incumbent_.cost)) return false;
+    incumbent_.node = node;
+    incumbent_.cost = total;
+    incumbent_.segments = segments;
+    Segments& sg = seg_[0];
+    for (int i = 0; i < segments; ++i) {
+      sg.inc_u[i] = sg.conn_u[i];
+      sg.inc_dt[i] = sg.conn_dt[i];
+      sg.inc_x[i] = sg.conn_x[i];
     }
+    // The incumbent's path goes into the result at once, so that the search may forget its
+    // nodes (restart) and still return it.
+    extract_path(node, segments);
+    r.cost = total;
+    const double now = seconds_since(s_.t0);
+    if (r.first_solution_time_s < 0.0) {
+      r.first_solution_time_s = now;
+      r.first_solution_iterations = r.iterations;
+      s_.improve_deadline = r.iterations + p.improve_iterations;
+    }
+    record_improvement(Improvement{now, total, r.iterations});
+    if (progress_ != nullptr)
+      progress_(Progress{r.iterations, static_cast<std::int64_t>(count_), pool_[s_.best].h, now, total},
+                progress_user_);
+    // Anytime schedule: lower the weight, then re-key the open list or restart the search.
+    if (s_.w > s_.w_final) {
+      s_.w = s_.w_final + 0.5 * (s_.w - s_.w_final);
+      if (s_.w - s_.w_final < 1e-3) s_.w = s_.w_final;
+      if (!p.restart_on_improvement) rekey(s_.w);
+    }
+    s_.restart = p.restart_on_improvement;
+    return true;
+  }
 
-    Control u{};
-    while (!proven) {
-      const bool have = incumbent_.node != ImplicitGrid::kNone;
-      if (restart && improving()) {
-        // Restarting weighted A* (Richter, Thayer & Ruml, ICAPS 2010): forget the graph and search
-        // again from the root with the lower weight, pruning by the incumbent's cost. The
-        // incumbent's path is already in the result.
-        restart = false;
-        stored += count_;
-        count_ = 0;
-        best = 0;
-        grid_.clear();
-        open_.clear();
-        Node& rt = new_node(start, Control{}, 0.0, 0.0, ImplicitGrid::kNone, 0);
-        grid_.assign(key_for(start), 0, key_of);
-        open_.push({w * rt.h, rt.h, 0});
-      }
-      if (have) {
-        if (!improving()) {
-          stop = Status::Solved;
-          break;
-        }
-        if (!p.improve_until_time_budget && r.iterations >= improve_deadline) {
-          stop = Status::Solved;
-          break;
-        }
-        if (p.improve_gap > 0.0 && incumbent_.cost <= (1.0 + p.improve_gap) * r.cost_lower_bound) {
-          stop = Status::Solved;  // within improve_gap of the lower bound h(start)
-          break;
-        }
-      }
-      if (open_.empty()) {
-        if (have) proven = true;
-        stop = Status::OpenListExhausted;
-        break;
-      }
-      if (have && w <= 1.0 && w == w_final && open_.top().f >= incumbent_.cost) {
-        proven = true;  // every open vertex costs at least the incumbent (admissible h)
-        break;
-      }
-      if (r.iterations >= p.max_iterations) {
-        stop = Status::IterationLimit;
-        break;
-      }
-      if (timed && seconds_since(t0) > p.time_budget_s) {
-        stop = Status::TimeLimit;
-        break;
-      }
-      if (cancel_ != nullptr && cancel_->load(std::memory_order_relaxed)) {
-        stop = Status::Cancelled;
-        break;
-      }
-      if (progress_ != nullptr && r.iterations > 0 && (r.iterations % progress_interval_) == 0) {
-        progress_(Progress{r.iterations, static_cast<std::int64_t>(count_), pool_[best].h,
-                           seconds_since(t0), have ? incumbent_.cost : kInf},
-                  progress_user_);
-      }
+  //! Step 6's stopping rules, in their order: the improvement budget, the gap, an empty open
+  //! list, the proof, the limits, the cancel flag. True (s_.stop / s_.proven set) to stop.
+  bool should_stop() noexcept {
+    const Params& p = params_;
+    const ResultType& r = result_;
+    const bool have = have_incumbent();
+    if (have) {
+      if (!improving()) return stop_with(Status::Solved);
+      if (!p.improve_until_time_budget && r.iterations >= s_.improve_deadline) return stop_with(Status::Solved);
+      if (p.improve_gap > 0.0 && incumbent_.cost <= (1.0 + p.improve_gap) * r.cost_lower_bound)
+        return stop_with(Status::Solved);  // within improve_gap of the lower bound h(start)
+    }
+    if (open_.empty()) {
+      if (have) s_.proven = true;
+      return stop_with(Status::OpenListExhausted);
+    }
+    if (have && s_.w <= 1.0 && s_.w == s_.w_final && open_.top().f >= incumbent_.cost) {
+      s_.proven = true;  // every open vertex costs at least the incumbent (admissible h)
+      return true;
+    }
+    if (r.iterations >= p.max_iterations) return stop_with(Status::IterationLimit);
+    if (p.time_budget_s > 0.0 && seconds_since(s_.t0) > p.time_budget_s) return stop_with(Status::TimeLimit);
+    if (cancel_ != nullptr && cancel_->load(std::memory_order_relaxed)) return stop_with(Status::Cancelled);
+    return false;
+  }
+  bool stop_with(Status st) noexcept {
+    s_.stop = st;
+    return true;
+  }
 
-      // Step 1: select the vertex with the lowest f.
-      const OpenList::Entry top = open_.pop();
-      Node& cur = pool_[top.node];
-      if (cur.superseded || cur.closed) continue;
-      if (have && !(cur.g + cur.h < incumbent_.cost)) {  // cannot beat the incumbent
-        ++r.pruned;
-        continue;
-      }
-      if (goal_.contains(cur.x)) {
-        found(top.node, 0, cur.g);
-        cur.closed = true;
-        continue;
-      }
+  void report_progress() noexcept {
+    const ResultType& r = result_;
+    if (progress_ != nullptr && r.iterations > 0 && (r.iterations % progress_interval_) == 0)
+      progress_(Progress{r.iterations, static_cast<std::int64_t>(count_), pool_[s_.best].h, seconds_since(s_.t0),
+                         have_incumbent() ? incumbent_.cost : kInf},
+                progress_user_);
+  }
+
+  //! Step 1's filters on the popped vertex `id`: stale, closed, hopeless, or in the goal (a new
+  //! incumbent). True when it is to be expanded (it is then closed and counted).
+  bool select(std::uint32_t id) noexcept {
+    ResultType& r = result_;
+    Node& cur = pool_[id];
+    if (cur.superseded || cur.closed) return false;
+    if (have_incumbent() && !(cur.g + cur.h < incumbent_.cost)) {  // cannot beat the incumbent
+      ++r.pruned;
+      return false;
+    }
+    if (goal_.contains(cur.x)) {
+      (void)on_found(id, 0, cur.g);  // a goal vertex dearer than the incumbent is just closed
       cur.closed = true;
-      ++r.iterations;
-      if constexpr (kHasConnector) {
-        if (p.connect_every > 0 && (r.iterations - 1) % p.connect_every == 0) {
-          try_connect(top.node, found);
-          if (restart) continue;
-        }
-      }
+      return false;
+    }
+    cur.closed = true;
+    ++r.iterations;
+    return true;
+  }
 
-      bool full = false;
-      // Steps 2-5, in two passes so the memory latency of the grid overlaps the integration:
-      // (1) sample and integrate every child, hash its cell and prefetch the cell's slot and
-      // occupant; (2) look each child up in the grid, in sample order, and store it. The result
-      // is the same as doing both per child: the samples and the insertion order do not change.
-      int m = 0;
-      {
-        const Node& parent = pool_[top.node];
-        for (int k = 0; k < n_samples; ++k) {
-          double dt = p.step_s;
-          if constexpr (kSamplerDurations) {
-            sampler_(parent.x, top.node, k, n_samples, u, dt);
-            if (!(dt > 0.0) || !std::isfinite(dt)) {
-              ++r.rejected;
-              continue;
-            }
-          } else {
-            sampler_(parent.x, top.node, k, n_samples, u);
-          }
-          Child& c = batch_[static_cast<std::size_t>(m)];
-          if (!model_.propagate(parent.x, u, dt, c.x)) {
-            ++r.rejected;
-            continue;
-          }
-          c.u = u;
-          c.dt_s = dt;
-          c.g = parent.g + cost_(parent.x, u, c.x, dt);
-          c.key = key_for(c.x);
-          grid_.prefetch(c.key);
-          ++m;
-        }
-        for (int i = 0; i < m; ++i) {  // the occupants whose states the lookup will compare
-          const std::uint32_t cand = grid_.first_candidate(batch_[static_cast<std::size_t>(i)].key);
-          if (cand != ImplicitGrid::kNone) prefetch_node(cand);
-        }
-      }
-      for (int i = 0; i < m; ++i) {
-        const Child& c = batch_[static_cast<std::size_t>(i)];
-        const std::size_t slot = grid_.probe(c.key, key_of);
-        const std::uint32_t occupant = grid_.occupant(slot);
-        if (occupant != ImplicitGrid::kNone) {
-          if (!(c.g < pool_[occupant].g)) continue;  // not cheaper: keep the occupant
-        }
-        const double h = heuristic_(c.x);
-        if (incumbent_.node != ImplicitGrid::kNone && !(c.g + h < incumbent_.cost)) {
-          ++r.pruned;  // cannot beat the incumbent: not stored
+  //! Steps 2-4, first pass: sample and integrate every child of `parent_id` into batch_, hash
+  //! its cell and prefetch the cell's slot and occupant, so the memory latency of the grid
+  //! overlaps the integration. Returns the children made. (The second pass, store_children,
+  //! looks them up in sample order: the same result as doing both per child.)
+  int generate_children(std::uint32_t parent_id) noexcept {
+    const Params& p = params_;
+    const int n_samples = p.samples_per_expansion;
+    const Node& parent = pool_[parent_id];
+    Control& u = u_;
+    int m = 0;
+    for (int k = 0; k < n_samples; ++k) {
+      double dt = p.step_s;
+      if constexpr (kSamplerDurations) {
+        sampler_(parent.x, parent_id, k, n_samples, u, dt);
+        if (!(dt > 0.0) || !std::isfinite(dt)) {
+          ++result_.rejected;
           continue;
         }
-        if (count_ >= max_nodes) {
-          full = true;
-          break;
-        }
-        const std::uint32_t parent_id = top.node;
-        const std::uint32_t id = count_;
-        Node& child = new_node(c.x, c.u, c.g, h, parent_id, pool_[parent_id].depth + 1);
-        child.t_s = pool_[parent_id].t_s + c.dt_s;
-        if (!grid_.set(slot, c.key, id, key_of)) {  // cannot happen: cells <= nodes
-          full = true;
-          break;
-        }
-        if (occupant != ImplicitGrid::kNone) {
-          pool_[occupant].superseded = true;
-          ++r.replacements;
-        }
-        open_.push({c.g + w * h, h, id});
-        if (h < pool_[best].h) best = id;
-        if (p.goal_check_on_generation && goal_.contains(c.x)) {
-          found(id, 0, c.g);
-          pool_[id].closed = true;  // a goal vertex is not expanded
-          if (!improving() || restart) break;
-        }
+      } else {
+        sampler_(parent.x, parent_id, k, n_samples, u);
       }
-      if (full) {
-        stop = Status::NodeLimit;
-        break;
+      Child& c = batch_[static_cast<std::size_t>(m)];
+      if (!model_.propagate(parent.x, u, dt, c.x)) {
+        ++result_.rejected;
+        continue;
+      }
+      c.u = u;
+      c.dt_s = dt;
+      c.g = parent.g + cost_(parent.x, u, c.x, dt);
+      c.key = key_for(c.x);
+      grid_.prefetch(c.key);
+      ++m;
+    }
+    for (int i = 0; i < m; ++i) {  // the occupants whose states the lookup will compare
+      const std::uint32_t cand = grid_.first_candidate(batch_[static_cast<std::size_t>(i)].key);
+      if (cand != ImplicitGrid::kNone) prefetch_node(cand);
+    }
+    return m;
+  }
+
+  //! Steps 3-5, second pass: each of the `m` children in batch_, in sample order, replaces its
+  //! cell's occupant only when cheaper, is pruned by the incumbent, or is stored and pushed.
+  //! False when the node pool is full.
+  bool store_children(std::uint32_t parent_id, int m) noexcept {
+    ResultType& r = result_;
+    const auto key_of = key_of_fn();
+    const std::uint32_t max_nodes = static_cast<std::uint32_t>(params_.max_nodes);
+    for (int i = 0; i < m; ++i) {
+      const Child& c = batch_[static_cast<std::size_t>(i)];
+      const std::size_t slot = grid_.probe(c.key, key_of);
+      const std::uint32_t occupant = grid_.occupant(slot);
+      if (occupant != ImplicitGrid::kNone && !(c.g < pool_[occupant].g)) continue;  // keep the occupant
+      const double h = heuristic_(c.x);
+      if (have_incumbent() && !(c.g + h < incumbent_.cost)) {
+        ++r.pruned;  // cannot beat the incumbent: not stored
+        continue;
+      }
+      if (count_ >= max_nodes) return false;
+      const std::uint32_t id = count_;
+      Node& child = new_node(c.x, c.u, c.g, h, parent_id, pool_[parent_id].depth + 1);
+      child.t_s = pool_[parent_id].t_s + c.dt_s;
+      if (!grid_.set(slot, c.key, id, key_of)) return false;  // cannot happen: cells <= nodes
+      if (occupant != ImplicitGrid::kNone) {
+        pool_[occupant].superseded = true;
+        ++r.replacements;
+      }
+      open_.push({c.g + s_.w * h, h, id});
+      if (h < pool_[s_.best].h) s_.best = id;
+      if (params_.goal_check_on_generation && goal_.contains(c.x)) {
+        (void)on_found(id, 0, c.g);
+        pool_[id].closed = true;  // a goal vertex is not expanded
+        if (!improving() || s_.restart) break;
       }
     }
+    return true;
+  }
 
-    r.nodes = stored + count_;
-    r.optimality_proven = proven;
-    if (incumbent_.node != ImplicitGrid::kNone) {
+  //! The result's status and counters once the loop has stopped.
+  void finish_run() noexcept {
+    ResultType& r = result_;
+    r.nodes = s_.stored + count_;
+    r.optimality_proven = s_.proven;
+    if (have_incumbent()) {
       r.status = Status::Solved;  // its path was extracted when it was found
     } else {
-      r.status = stop;
-      extract_path(best, 0);
+      r.status = s_.stop;
+      extract_path(s_.best, 0);
     }
-    r.planning_time_s = seconds_since(t0);
-    return r;
+    r.planning_time_s = seconds_since(s_.t0);
   }
 
   static constexpr double kInf = 1e300;
+
+  //! The root's control, initialised (Control{} leaves a fixed-size Eigen vector uninitialised,
+  //! and copying it is what g++ -Wmaybe-uninitialized reports): Control::Zero() when the type has
+  //! one, else a value-initialised Control. The root's control is never part of a returned plan.
+  static Control zero_control() noexcept {
+    if constexpr (detail::has_static_zero<Control>::value) return Control::Zero();
+    else return Control{};
+  }
 
   struct Incumbent {
     std::uint32_t node = ImplicitGrid::kNone;
@@ -525,7 +607,7 @@ class Planner {
       nd.t_s = pool_[parent].t_s + dt[i];
       const CellKey k = key_for(next);
       const std::size_t slot = grid_.probe(k, key_of);
-      if (grid_.occupant(slot) == ImplicitGrid::kNone) grid_.set(slot, k, id, key_of);
+      if (grid_.occupant(slot) == ImplicitGrid::kNone) (void)grid_.set(slot, k, id, key_of);  // cells <= nodes
       open_.push({g + w * h, h, id});
       ++result_.warm_start_vertices;
       if (goal_.contains(next)) {
@@ -538,23 +620,23 @@ class Planner {
     }
   }
 
-  //! Integrate n (control, duration) pairs from x into conn_x_, accumulating the cost in c.
+  //! Integrate n (control, duration) pairs from x into seg_[0].conn_x, accumulating the cost in c.
   bool integrate_segments(const State& from, const Control* u, const double* dt, int n,
                           double& c) noexcept {
     State x = from;
     c = 0.0;
     for (int i = 0; i < n; ++i) {
       if (!(dt[i] > 0.0) || !std::isfinite(dt[i])) return false;
-      conn_u_[i] = u[i];
-      conn_dt_[i] = dt[i];
+      seg_[0].conn_u[i] = u[i];
+      seg_[0].conn_dt[i] = dt[i];
       bool ok;
       if constexpr (detail::has_propagate_connection<Model, State, Control>::value)
-        ok = model_.propagate_connection(x, u[i], dt[i], conn_x_[i]);
+        ok = model_.propagate_connection(x, u[i], dt[i], seg_[0].conn_x[i]);
       else
-        ok = model_.propagate(x, u[i], dt[i], conn_x_[i]);
+        ok = model_.propagate(x, u[i], dt[i], seg_[0].conn_x[i]);
       if (!ok) return false;
-      c += cost_(x, u[i], conn_x_[i], dt[i]);
-      x = conn_x_[i];
+      c += cost_(x, u[i], seg_[0].conn_x[i], dt[i]);
+      x = seg_[0].conn_x[i];
     }
     return true;
   }
@@ -564,11 +646,11 @@ class Planner {
   template <class Found>
   void try_connect(std::uint32_t id, const Found& found) noexcept {
     ++result_.connect_attempts;
-    const int n = connector_(pool_[id].x, prop_u_, prop_dt_, kMaxConnectSegments);
+    const int n = connector_(pool_[id].x, seg_[0].prop_u, seg_[0].prop_dt, kMaxConnectSegments);
     if (n <= 0 || n > kMaxConnectSegments) return;
     double c = 0.0;
-    if (!integrate_segments(pool_[id].x, prop_u_, prop_dt_, n, c)) return;
-    if (!goal_.contains(conn_x_[n - 1])) return;
+    if (!integrate_segments(pool_[id].x, seg_[0].prop_u, seg_[0].prop_dt, n, c)) return;
+    if (!goal_.contains(seg_[0].conn_x[n - 1])) return;
     found(id, n, pool_[id].g + c);
   }
 
@@ -591,8 +673,25 @@ class Planner {
 #endif
   }
 
-  static double seconds_since(std::chrono::steady_clock::time_point t0) noexcept {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double now_s() const noexcept {
+    if (clock_ != nullptr) return clock_(clock_user_);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  }
+  double seconds_since(double t0) const noexcept { return now_s() - t0; }
+
+  //! Bytes the result vectors reserve for paths of `path_cap` states.
+  static std::size_t result_bytes(std::size_t path_cap) noexcept {
+    const std::size_t per = sizeof(State) + sizeof(Control) + sizeof(double);
+    if (path_cap > (static_cast<std::size_t>(-1) / 2) / per) return static_cast<std::size_t>(-1) / 2;
+    return path_cap * per + static_cast<std::size_t>(kMaxImprovements) * sizeof(Improvement);
+  }
+  //! True when `bytes` can be had now (asked for from malloc, which never throws or aborts, and
+  //! given back at once).
+  static bool probe_memory(std::size_t bytes) noexcept {
+    void* p = std::malloc(bytes);
+    if (p == nullptr) return false;
+    std::free(p);
+    return true;
   }
 
   bool start_is_finite(const State& s) const noexcept {
@@ -629,8 +728,7 @@ class Planner {
     return 0;
   }
 
-  void reserve_vectors(std::size_t path_cap, std::size_t samples) {
-    batch_.resize(samples);
+  void reserve_vectors(std::size_t path_cap) {
     result_.states.reserve(path_cap);
     result_.controls.reserve(path_cap);
     result_.times_s.reserve(path_cap);
@@ -678,13 +776,13 @@ class Planner {
     r.final_heuristic = end.h;
     double t = end.t_s;
     for (std::size_t k = 0; k < extra; ++k) {
-      r.controls[len - 1 + k] = inc_u_[k];
-      t += inc_dt_[k];
-      r.states[len + k] = inc_x_[k];
+      r.controls[len - 1 + k] = seg_[0].inc_u[k];
+      t += seg_[0].inc_dt[k];
+      r.states[len + k] = seg_[0].inc_x[k];
       r.times_s[len + k] = t;
     }
     if (extra > 0) {
-      r.final_heuristic = heuristic_(inc_x_[extra - 1]);
+      r.final_heuristic = heuristic_(seg_[0].inc_x[extra - 1]);
       r.connected_segments = segments;
     }
   }
@@ -697,21 +795,31 @@ class Planner {
   GridPolicy grid_policy_;
   Goal goal_{};
   bool has_goal_ = false;
-  // The connector's proposal, its integration, and the incumbent's trailing segments.
-  Control prop_u_[kMaxConnectSegments]{};
-  double prop_dt_[kMaxConnectSegments]{};
-  Control conn_u_[kMaxConnectSegments]{};
-  double conn_dt_[kMaxConnectSegments]{};
-  State conn_x_[kMaxConnectSegments]{};
-  Control inc_u_[kMaxConnectSegments]{};
-  double inc_dt_[kMaxConnectSegments]{};
-  State inc_x_[kMaxConnectSegments]{};
+  //! The connector's proposal, its integration, and the incumbent's trailing segments: in the
+  //! reserved memory (seg_, zeroed), not in the object, so that a Planner is small enough to be
+  //! a local on a flight task's stack (sizes: README, "Flight code").
+  struct Segments {
+    Control prop_u[kMaxConnectSegments];
+    double prop_dt[kMaxConnectSegments];
+    Control conn_u[kMaxConnectSegments];
+    double conn_dt[kMaxConnectSegments];
+    State conn_x[kMaxConnectSegments];
+    Control inc_u[kMaxConnectSegments];
+    double inc_dt[kMaxConnectSegments];
+    State inc_x[kMaxConnectSegments];
+  };
+  detail::Buffer<Segments> seg_;
+  const char* goal_invalid_ = nullptr;
+  ClockFn clock_ = nullptr;
+  void* clock_user_ = nullptr;
   Incumbent incumbent_{};
+  Search s_{};
+  Control u_ = zero_control();  //!< the sampled control (its last value stays between expansions)
   Params params_{};
   const char* invalid_ = "not configured";
   detail::Buffer<Node> pool_;
   std::uint32_t count_ = 0;
-  std::vector<Child> batch_;  //!< the children of one expansion (samples_per_expansion)
+  detail::Buffer<Child> batch_;  //!< the children of one expansion (samples_per_expansion)
   OpenList open_;
   ImplicitGrid grid_;
   ResultType result_;

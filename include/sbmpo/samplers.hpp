@@ -14,6 +14,11 @@
 namespace sbmpo {
 
 namespace detail {
+//! An int index as std::array's size_type (no sign-conversion warning; i >= 0 by construction).
+constexpr std::size_t idx(int i) noexcept { return static_cast<std::size_t>(i); }
+}  // namespace detail
+
+namespace detail {
 template <class C, class = void>
 struct control_dim_impl {
   static constexpr int value = static_cast<int>(std::tuple_size<C>::value);
@@ -50,24 +55,24 @@ class UniformBoxSampler {
 
   UniformBoxSampler() {
     for (int i = 0; i < kDim; ++i) {
-      lo_[i] = -1.0;
-      hi_[i] = 1.0;
+      lo_[detail::idx(i)] = -1.0;
+      hi_[detail::idx(i)] = 1.0;
     }
   }
   UniformBoxSampler(const Control& lower, const Control& upper) {
     for (int i = 0; i < kDim; ++i) {
-      lo_[i] = static_cast<double>(lower[i]);
-      hi_[i] = static_cast<double>(upper[i]);
+      lo_[detail::idx(i)] = static_cast<double>(lower[i]);
+      hi_[detail::idx(i)] = static_cast<double>(upper[i]);
     }
   }
   void reset(std::uint64_t seed) noexcept { rng_.reseed(seed); }
   template <class State>
   void operator()(const State& /*from*/, std::uint32_t /*node*/, int /*k*/, int /*n*/,
                   Control& out) noexcept {
-    for (int i = 0; i < kDim; ++i) out[i] = lo_[i] + (hi_[i] - lo_[i]) * rng_.uniform01();
+    for (int i = 0; i < kDim; ++i) out[i] = lo_[detail::idx(i)] + (hi_[detail::idx(i)] - lo_[detail::idx(i)]) * rng_.uniform01();
   }
-  double lower(int i) const noexcept { return lo_[i]; }
-  double upper(int i) const noexcept { return hi_[i]; }
+  double lower(int i) const noexcept { return lo_[detail::idx(i)]; }
+  double upper(int i) const noexcept { return hi_[detail::idx(i)]; }
 
  private:
   std::array<double, kDim> lo_{}, hi_{};
@@ -86,8 +91,8 @@ class HaltonSampler {
 
   HaltonSampler(const Control& lower, const Control& upper) {
     for (int i = 0; i < kDim; ++i) {
-      lo_[i] = static_cast<double>(lower[i]);
-      hi_[i] = static_cast<double>(upper[i]);
+      lo_[detail::idx(i)] = static_cast<double>(lower[i]);
+      hi_[detail::idx(i)] = static_cast<double>(upper[i]);
     }
   }
   void reset(std::uint64_t seed) noexcept { seed_ = seed; }
@@ -100,7 +105,7 @@ class HaltonSampler {
       const double shift = static_cast<double>(splitmix64(h) >> 11) * 0x1.0p-53;
       double v = radical_inverse(static_cast<std::uint64_t>(k) + 1, kPrimes[i]) + shift;
       if (v >= 1.0) v -= 1.0;
-      out[i] = lo_[i] + (hi_[i] - lo_[i]) * v;
+      out[i] = lo_[detail::idx(i)] + (hi_[detail::idx(i)] - lo_[detail::idx(i)]) * v;
     }
   }
   //! Van der Corput radical inverse of `index` in `base`, in [0, 1).

@@ -334,3 +334,21 @@ TEST(CliOutputPlan, InheritedIgnoredSighupIsKept) {
   EXPECT_EQ(r.code, 0) << "SIGHUP was not ignored: " << r.err;
   EXPECT_EQ(count_lines(slurp(d.file("res.csv"))), 4u);
 }
+
+// ---- bounds seen from the command line ----
+
+TEST(CliOutputPlan, HugePassiveSafetyHorizonIsRefusedAtOnce) {
+  ScratchDir d;
+  // The case: 1e12 s under HCW ran for more than 90 s inside the start-state check.
+  spit(d.file("s.yaml"),
+       "start:\n  position: [0, 0, 60]\ngoal:\n  position: [0, -2, 0]\ndynamics: {model: hcw, orbit_altitude_km: 400}\n"
+       "approach:\n  port: {position: [0, -2, 0], axis: [0, -1, 0]}\n  keep_out_sphere: {center: [0, 0, 0], radius_m: 20}\n"
+       "  passive_safety: {horizon_s: 1e12}\n");
+  Spawn s = in_dir(d, {"s.yaml", "--out", "o.csv", "--quiet"});
+  s.timeout_s = 30.0;
+  const auto r = spawn(s);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(count_lines(r.err), 1u) << r.err;
+  EXPECT_NE(r.err.find("approach.passive_safety.horizon_s"), std::string::npos) << r.err;
+  EXPECT_FALSE(exists(d.file("o.csv")));
+}

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <sstream>
+#include <type_traits>
+#include <variant>
 
 #include <nlohmann/json.hpp>
 
@@ -350,3 +352,89 @@ TEST(Text, TerminalSafeEscapesControlsAndBadBytes) {
 }
 
 }  // namespace
+
+// ---- a long obstacle list is read in chunks (issue 18: memory), with the same result ----
+
+namespace {
+
+//! A scenario above detail::obstacles::kStreamFromBytes: block and flow items, comments, blank
+//! lines, every obstacle kind but meshes.
+std::string long_scenario(int n, const std::string& radius_of_item_7777 = "0.5") {
+  std::ostringstream os;
+  os << "name: long\nstart:\n  position: [-20, 10, 5]\ngoal:\n  position: [0, 0, 0]\nobstacles:\n";
+  for (int i = 0; i < n; ++i) {
+    const int z = 1000 + i;
+    switch (i % 4) {
+      case 0:
+        os << "  - sphere: {center: [" << i % 50 << ", 1, " << z << "], radius: "
+           << (i == 7776 ? radius_of_item_7777 : "0.5") << "}   # item " << i << "\n";
+        break;
+      case 1:
+        os << "  - box:\n      center: [" << i % 50 << ", 2, " << z << "]\n      size: [1, 2, 3]\n"
+           << "      attitude_euler_deg: [10, 0, 0]\n";
+        break;
+      case 2: os << "  # a comment\n  - cylinder: {center: [" << i % 50 << ", 3, " << z << "], radius: 0.3, length: 2}\n"; break;
+      default: os << "  - sphere:\n      center: [" << i % 50 << ", 4, " << z << "]\n      radius: 0.25\n\n"; break;
+    }
+  }
+  os << "planner:\n  max_iterations: 1000\n";
+  return os.str();
+}
+
+std::string dump(const io::LoadedScenario& s) {
+  std::ostringstream os;
+  os.precision(17);
+  for (const sc::Obstacle& ob : s.problem.obstacles) {
+    os << ob.kind_name() << ' ';
+    std::visit(
+        [&](const auto& sh) {
+          using T = std::decay_t<decltype(sh)>;
+          if constexpr (std::is_same_v<T, sc::obstacles::Sphere>) os << sh.center_m.transpose() << ' ' << sh.radius_m;
+          if constexpr (std::is_same_v<T, sc::obstacles::Box>)
+            os << sh.center_m.transpose() << ' ' << sh.size_m.transpose() << ' ' << sh.attitude.transpose();
+          if constexpr (std::is_same_v<T, sc::obstacles::Cylinder>)
+            os << sh.center_m.transpose() << ' ' << sh.radius_m << ' ' << sh.length_m;
+        },
+        ob.shape);
+    os << '\n';
+  }
+  os << s.problem.planner.max_iterations << '\n';
+  return os.str();
+}
+
+std::string parsed(const std::string& text, bool stream) {
+  io::ReadOptions o;
+  o.stream_obstacles = stream;
+  try {
+    return dump(io::parse_scenario(text, "long.yaml", ".", o));
+  } catch (const ScenarioError& e) {
+    return std::string("error: ") + e.what();
+  }
+}
+
+}  // namespace
+
+TEST(ScenarioParser, LongObstacleListReadInChunksGivesTheSameProblem) {
+  const std::string text = long_scenario(16000);
+  ASSERT_GT(text.size(), io::detail::obstacles::kStreamFromBytes);
+  const io::detail::obstacles::Slices s = io::detail::obstacles::slice(text);
+  ASSERT_TRUE(s.found) << "the list is not sliced: the test would compare the tree with itself";
+  EXPECT_EQ(s.item_starts.size(), 16000u);
+  const std::string chunked = parsed(text, true);
+  EXPECT_EQ(chunked.rfind("sphere ", 0), 0u) << chunked.substr(0, 200);
+  EXPECT_EQ(chunked, parsed(text, false));
+}
+
+TEST(ScenarioParser, LongObstacleListErrorsNameTheSameItem) {
+  const std::string text = long_scenario(16000, "-2");
+  const std::string chunked = parsed(text, true);
+  EXPECT_EQ(chunked, "error: long.yaml: obstacles[7776].sphere.radius: must be positive, got -2");
+  EXPECT_EQ(chunked, parsed(text, false));
+  // An alias to an anchor in another chunk: the chunks do not load alone, the whole tree does.
+  std::string aliased = long_scenario(16000);
+  aliased.replace(aliased.find("radius: 0.5}"), 12, "radius: &r 0.5}");
+  const std::size_t last = aliased.rfind("radius: 0.25\n");
+  aliased.replace(last, 13, "radius: *r\n");
+  EXPECT_EQ(parsed(aliased, true), parsed(aliased, false));
+  EXPECT_EQ(parsed(aliased, true).find("error"), std::string::npos) << parsed(aliased, true).substr(0, 200);
+}

@@ -93,7 +93,9 @@ TEST(Exhaustive, OneAxisDijkstraMatchesLatticeSearch) {
     const int expect = lattice_dijkstra<1>({x2, v}, {g2, 0}, {{-a_lo}, {0}, {a_hi}}, 20);
     const double got = plan_1d(0.5 * x2, v, 0.5 * g2, sbmpo::models::ZeroHeuristic{}, a_lo, a_hi);
     ASSERT_EQ(expect >= 0, got >= 0) << "trial " << trial;
-    if (expect >= 0) EXPECT_DOUBLE_EQ(got, expect) << "trial " << trial;
+    if (expect >= 0) {
+      EXPECT_DOUBLE_EQ(got, expect) << "trial " << trial;
+    }
   }
 }
 
@@ -111,7 +113,9 @@ TEST(Exhaustive, OneAxisAStarWithBangBangHeuristicIsStillOptimal) {
     const int expect = lattice_dijkstra<1>({x2, v}, {g2, 0}, {{-a_lo}, {0}, {a_hi}}, 20);
     const double got = plan_1d(0.5 * x2, v, 0.5 * g2, h, a_lo, a_hi);
     ASSERT_EQ(expect >= 0, got >= 0) << "trial " << trial;
-    if (expect >= 0) EXPECT_DOUBLE_EQ(got, expect) << "trial " << trial;
+    if (expect >= 0) {
+      EXPECT_DOUBLE_EQ(got, expect) << "trial " << trial;
+    }
   }
 }
 
@@ -147,6 +151,8 @@ TEST(Exhaustive, TwoAxisDijkstraMatchesLatticeSearch) {
     s0 << 0.5 * x2, 0.5 * y2, 0.0, 0.0;
     const auto& r = planner.plan(s0, goal);
     ASSERT_EQ(expect >= 0, r.solved()) << "trial " << trial;
-    if (expect >= 0) EXPECT_DOUBLE_EQ(r.cost, expect) << "trial " << trial;
+    if (expect >= 0) {
+      EXPECT_DOUBLE_EQ(r.cost, expect) << "trial " << trial;
+    }
   }
 }

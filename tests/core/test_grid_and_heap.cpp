@@ -90,7 +90,7 @@ TEST(ImplicitGrid, RejectsBadConfigurationAndRespectsCapacity) {
 
 TEST(OpenList, PopsInSortedOrder) {
   sbmpo::OpenList h;
-  h.reserve(3000);
+  ASSERT_TRUE(h.reserve(3000));
   sbmpo::Rng rng(9);
   std::vector<sbmpo::OpenList::Entry> all;
   for (std::uint32_t i = 0; i < 3000; ++i) {

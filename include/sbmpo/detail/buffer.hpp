@@ -53,7 +53,7 @@ class Buffer {
   //! Room for `n` objects; storage that is already at least that big is kept as it is (its
   //! contents too). `zeroed`: fresh storage reads as zero bytes. Returns false, and holds
   //! nothing, when the memory cannot be had.
-  bool reserve(std::size_t n, bool zeroed) noexcept {
+  [[nodiscard]] bool reserve(std::size_t n, bool zeroed) noexcept {
     if (n <= n_ && p_ != nullptr) return true;
     release();
     if (n == 0) return true;
@@ -72,7 +72,7 @@ class Buffer {
 
   //! Write to every page so that none faults later; with `lock`, also mlock them (best effort:
   //! returns false when locking was asked for and refused, e.g. by RLIMIT_MEMLOCK).
-  bool prefault(bool lock) noexcept {
+  [[nodiscard]] bool prefault(bool lock) noexcept {
     if (p_ == nullptr) return true;
     volatile unsigned char* b = reinterpret_cast<volatile unsigned char*>(p_);
     const std::size_t bytes = n_ * sizeof(T);

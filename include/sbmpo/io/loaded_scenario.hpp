@@ -54,6 +54,9 @@ struct ReadOptions {
   //! `planner.time_budget_s` when the file does not set it (the library's default is 0, none;
   //! sbmpo-plan's is 60 s).
   double default_time_budget_s = 60.0;
+  //! Read a long top-level obstacle list in chunks instead of one YAML tree (less memory, the
+  //! same result: detail/obstacle_slices.hpp). false: always one tree.
+  bool stream_obstacles = true;
 };
 
 //! A mesh file a scenario names, resolved against the scenario's folder.

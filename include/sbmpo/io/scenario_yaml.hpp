@@ -33,6 +33,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "sbmpo/io/detail/obstacle_slices.hpp"
 #include "sbmpo/io/detail/yaml_reader.hpp"
 #include "sbmpo/io/file_read.hpp"
 #include "sbmpo/io/loaded_scenario.hpp"
@@ -44,10 +45,21 @@ namespace sbmpo::io {
 inline LoadedScenario parse_scenario(const std::string& yaml_text, const std::string& file,
                                      const std::string& directory, const ReadOptions& options = {}) {
   namespace y = detail::yaml;
+  namespace ob = detail::obstacles;
   YAML::Node root;
   int documents = 0;
+  // A long obstacle list is read in chunks, not as one tree (detail/obstacle_slices.hpp).
+  ob::Slices slices;
+  if (options.stream_obstacles) slices = ob::slice(yaml_text);
   try {
-    root = YAML::Load(yaml_text);  // the first document
+    root = YAML::Load(slices.found ? slices.rest : yaml_text);  // the first document
+    if (slices.found) {
+      const YAML::Node& cr = root;
+      if (!cr.IsMap() || !cr["obstacles"] || !cr["obstacles"].IsNull()) {
+        slices = ob::Slices{};  // not what the slicing expected: the whole document, as before
+        root = YAML::Load(yaml_text);
+      }
+    }
     documents = y::count_documents(yaml_text, 2);
   } catch (const YAML::Exception& e) {
     const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
@@ -84,7 +96,14 @@ inline LoadedScenario parse_scenario(const std::string& yaml_text, const std::st
     y::read_tolerance(rd, rd.child(goal, "tolerance"), pr.goal.tolerance);
     y::read_dynamics(rd, rd.child(top, "dynamics"), pr.dynamics, aliases);
     y::MeshCache cache;
-    if (const y::Item obs = rd.child(top, "obstacles"); y::Reader::present(obs) && !obs.node.IsNull()) {
+    if (slices.found) {
+      const std::string obs_path = rd.child(top, "obstacles").path;
+      pr.obstacles.reserve(slices.item_starts.size());
+      ob::read_chunks(yaml_text, slices, [&](const YAML::Node& item, std::size_t i) {
+        pr.obstacles.push_back(
+            y::read_obstacle(rd, y::Item{item, y::index_path(obs_path, i)}, directory, options, out, cache, aliases));
+      });
+    } else if (const y::Item obs = rd.child(top, "obstacles"); y::Reader::present(obs) && !obs.node.IsNull()) {
       if (!obs.node.IsSequence())
         rd.fail(obs.path, std::string("expected a list of obstacles, got ") + y::type_name(obs.node));
       for (std::size_t i = 0; i < obs.node.size(); ++i)
@@ -104,6 +123,10 @@ inline LoadedScenario parse_scenario(const std::string& yaml_text, const std::st
   } catch (const YAML::Exception& e) {
     // Every access is checked first, so this should not happen; never let it escape untyped.
     throw ScenarioError(file, "", "invalid scenario: " + e.msg);
+  } catch (const ob::Fallback&) {
+    ReadOptions whole = options;  // a chunk did not load alone: the whole document, as before
+    whole.stream_obstacles = false;
+    return parse_scenario(yaml_text, file, directory, whole);
   }
 }
 

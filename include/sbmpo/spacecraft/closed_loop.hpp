@@ -277,7 +277,10 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
     return out;
   }
 
-  replanner.adopt(nominal);
+  if (!replanner.adopt(nominal)) {  // longer than the replanner's capacity: nothing to fly
+    out.aborted = true;
+    return out;
+  }
   const double nominal_end = replanner.end_time_s();
   const double t_cap = opt.max_time_factor * std::max(nominal_end, 1.0);
   const double period = opt.replan_every_s > 0.0 ? opt.replan_every_s : 1e300;
@@ -329,7 +332,7 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
       } else {
         ++out.replans;
         out.replan_latency_s.push_back(r.planning_time_s);
-        if (!r.solved()) ++out.replans_unsolved;
+        if (!r.solved() || !replanner.last_adopted()) ++out.replans_unsolved;  // kept the old plan
         if (r.warm_started) ++out.replans_warm;
       }
       next_replan += period;

@@ -13,6 +13,10 @@
 //! | kMaxTruthSubsteps | 1 << 20 | truth sub-steps of one flown segment | 1e6 RK4 steps, about 0.1 s of work |
 //! | kMaxSimulationSteps | 1e7 | loop passes of one simulated run | each pass is one segment or one replan |
 //! | kMaxCampaignRuns | 1e6 | runs of a campaign | runs are streamed: memory per run is about 200 B |
+//! | kMaxPassiveSafetyHorizon_s | 1e6 s | approach.passive_safety.horizon_s | about 180 LEO orbits; the decision's work is metered anyway |
+//! | kMaxDriftEvaluations | 16384 | drift evaluations of one passive-safety decision | about 1 ms per state check; beyond it the state counts as unsafe |
+//! | kMaxDriftReportSamples | 65536 | samples of the reported passive-safety margin | about 4 ms per reported state |
+//! | kMaxModelSubsteps | 4096 | RK4 sub-steps of one planning edge (model.substeps) | the rotation rule's own cap in substeps_for; one edge then costs about 0.5 ms |
 
 namespace sbmpo::spacecraft::limits {
 
@@ -22,5 +26,9 @@ inline constexpr int kMaxRefinement = 64;
 inline constexpr int kMaxTruthSubsteps = 1 << 20;
 inline constexpr long long kMaxSimulationSteps = 10000000;
 inline constexpr int kMaxCampaignRuns = 1000000;
+inline constexpr int kMaxModelSubsteps = 4096;
+inline constexpr double kMaxPassiveSafetyHorizon_s = 1e6;
+inline constexpr int kMaxDriftEvaluations = 16384;
+inline constexpr int kMaxDriftReportSamples = 65536;
 
 }  // namespace sbmpo::spacecraft::limits

@@ -16,6 +16,7 @@
 
 #include "sbmpo/planner.hpp"
 #include "sbmpo/samplers.hpp"
+#include "sbmpo/spacecraft/limits.hpp"
 #include "sbmpo/spacecraft/attitude.hpp"
 #include "sbmpo/spacecraft/dynamics/model.hpp"
 #include "sbmpo/spacecraft/goal.hpp"
@@ -91,6 +92,8 @@ class RendezvousPlanner {
       invalid_ = "step_fraction";
     if (invalid_ == nullptr && !(s.grid_coarsening_m >= 0.0 && std::isfinite(s.grid_coarsening_m)))
       invalid_ = "grid_coarsening_m";
+    // Library-side checks of values used here (issue 18; the settings layer validates them too).
+    if (invalid_ == nullptr) invalid_ = library_limits_violation(s);
     if (invalid_ != nullptr) return Status::InvalidParameters;
 
     const Params p = params_for(s);
@@ -131,6 +134,10 @@ class RendezvousPlanner {
                    p, std::move(conn), levels);
         active_ = Active::Fuel;
         break;
+    }
+    if (st == Status::Ok && active_ == Active::None) {  // an objective outside the enumeration
+      invalid_ = "objective";
+      st = Status::InvalidParameters;
     }
     if (st != Status::Ok) active_ = Active::None;
     last_status_ = st;
@@ -308,6 +315,21 @@ class RendezvousPlanner {
     pl->set_goal(goal_);
     pl->sampler().set_goal(goal_);
     return st;
+  }
+
+  //! nullptr, or the first setting outside what the library accepts where it uses it: the
+  //! objective, the time weights (finite, >= 0: a NaN or negative weight makes a NaN or negative
+  //! cost that A* would call optimal), the model's quaternion tolerance (finite, in [0, 1)) and
+  //! sub-steps (limits::kMaxModelSubsteps).
+  static const char* library_limits_violation(const RendezvousSettings& s) noexcept {
+    const auto finite_nonneg = [](double v) { return v >= 0.0 && std::isfinite(v); };
+    if (s.objective != Objective::MinTime && s.objective != Objective::MinDistance && s.objective != Objective::MinFuel)
+      return "objective";
+    if (!finite_nonneg(s.distance_time_weight_mps)) return "distance_time_weight_mps";
+    if (!finite_nonneg(s.fuel_time_weight_mps2)) return "fuel_time_weight_mps2";
+    if (!(s.model.quat_norm_tolerance >= 0.0 && s.model.quat_norm_tolerance < 1.0)) return "model.quat_norm_tolerance";
+    if (s.model.substeps < 1 || s.model.substeps > limits::kMaxModelSubsteps) return "model.substeps";
+    return nullptr;
   }
 
   template <class F>

@@ -11,6 +11,11 @@
 //! search, the connector and the anytime improvement then work from it within the latency
 //! budget. What plan() promises, replan() keeps: no allocation, no exceptions, a bounded time
 //! (the budget, plus at most one expansion).
+//!
+//! A plan longer than the reserved capacity (`max_segments` controls) is never adopted in part:
+//! adopt() returns false and leaves nothing adopted (solved() false), and replan() keeps the plan
+//! being flown (last_adopted() false, so a caller does not count it as a new plan).
+//! sizeof(Replanner) is about 150 bytes: every buffer is reserved by the constructor.
 
 #include <algorithm>
 #include <cstddef>
@@ -30,6 +35,8 @@ class Replanner {
   //! plan of `max_segments` controls (allocates).
   explicit Replanner(Facade& planner, std::size_t max_segments = 4096)
       : planner_(&planner) {
+    warm_u_.resize(static_cast<std::size_t>(kMaxConnectSegments), Control::Zero());
+    warm_dt_.resize(static_cast<std::size_t>(kMaxConnectSegments), 0.0);
     u_.reserve(max_segments);
     dt_.reserve(max_segments);
     t_.reserve(max_segments + 1);
@@ -39,13 +46,29 @@ class Replanner {
   //! Plan from `start` and adopt the result as the plan being flown (no allocation).
   const ResultType& plan(const State& start) noexcept {
     const ResultType& r = planner_->plan(start);
-    adopt(r);
+    last_adopted_ = adopt(r);
     return r;
   }
 
-  //! Take `r` as the plan being flown (copied, truncated to the reserved capacity).
-  void adopt(const ResultType& r) noexcept {
-    const std::size_t n = std::min(r.controls.size(), u_.capacity());
+  //! True when `r` fits in the reserved capacity (it can be adopted whole).
+  bool fits(const ResultType& r) const noexcept {
+    const std::size_t n = r.controls.size();
+    return n <= u_.capacity() && (n == 0 || (r.times_s.size() >= n + 1 && r.states.size() >= n + 1));
+  }
+
+  //! Take `r` as the plan being flown (copied). A plan that does not fit (fits()) is not adopted
+  //! in part: nothing is adopted, solved() is false, and false is returned.
+  [[nodiscard]] bool adopt(const ResultType& r) noexcept {
+    if (!fits(r)) {
+      u_.clear();
+      dt_.clear();
+      t_.clear();
+      states_.clear();
+      solved_ = false;
+      t_offset_s_ = 0.0;
+      return false;
+    }
+    const std::size_t n = r.controls.size();
     u_.assign(r.controls.begin(), r.controls.begin() + static_cast<std::ptrdiff_t>(n));
     dt_.clear();
     for (std::size_t i = 0; i < n; ++i) dt_.push_back(r.times_s[i + 1] - r.times_s[i]);
@@ -53,6 +76,7 @@ class Replanner {
     states_.assign(r.states.begin(), r.states.begin() + static_cast<std::ptrdiff_t>(t_.size()));
     solved_ = r.solved();
     t_offset_s_ = 0.0;
+    return true;
   }
 
   //! Replan from the state `x_now` reached (or estimated) at `t_now_s` on the plan's clock,
@@ -69,14 +93,15 @@ class Replanner {
       if (t1 <= t_rel + 1e-9) continue;
       const double d = std::min(t1 - t0, t1 - t_rel);
       if (!(d > 1e-6)) continue;
-      warm_u_[n] = u_[i];
-      warm_dt_[n] = d;
+      warm_u_[static_cast<std::size_t>(n)] = u_[i];
+      warm_dt_[static_cast<std::size_t>(n)] = d;
       ++n;
     }
     if (budget_s > 0.0) planner_->set_time_budget_s(budget_s);
-    const ResultType& r = planner_->plan_warm(x_now, warm_u_, warm_dt_, n);
-    if (r.solved()) {
-      adopt(r);
+    const ResultType& r = planner_->plan_warm(x_now, warm_u_.data(), warm_dt_.data(), n);
+    last_adopted_ = r.solved() && fits(r);
+    if (last_adopted_) {
+      (void)adopt(r);  // fits: cannot fail
       t_offset_s_ = t_now_s;
     }
     return r;
@@ -100,6 +125,8 @@ class Replanner {
   //! The plan clock's time at which the adopted plan's own t = 0 lies.
   double plan_time_offset_s() const noexcept { return t_offset_s_; }
   bool solved() const noexcept { return solved_; }
+  //! Whether the last plan() / replan() result was adopted (solved and within the capacity).
+  bool last_adopted() const noexcept { return last_adopted_; }
   //! The planner replanning is done with (for a cold plan from the same state: the adopted plan
   //! lives in this object's buffers, so planning with it directly does not disturb that plan).
   Facade& planner() noexcept { return *planner_; }
@@ -112,9 +139,10 @@ class Replanner {
   std::vector<Control> u_;
   std::vector<double> dt_, t_;
   std::vector<State> states_;
-  Control warm_u_[kMaxConnectSegments]{};
-  double warm_dt_[kMaxConnectSegments]{};
+  std::vector<Control> warm_u_;  //!< the warm start handed to plan_warm (kMaxConnectSegments)
+  std::vector<double> warm_dt_;
   bool solved_ = false;
+  bool last_adopted_ = false;
   double t_offset_s_ = 0.0;
 };
 

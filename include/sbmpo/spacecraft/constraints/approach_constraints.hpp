@@ -56,6 +56,7 @@
 #include <Eigen/Geometry>
 
 #include "sbmpo/spacecraft/constraints/approach.hpp"
+#include "sbmpo/spacecraft/limits.hpp"
 #include "sbmpo/spacecraft/params.hpp"
 #include "sbmpo/spacecraft/problem.hpp"
 #include "sbmpo/spacecraft/state.hpp"
@@ -85,7 +86,7 @@ struct ApproachMargins {
 };
 
 //! Which rule a state breaks (first_violation).
-enum class ApproachRule { None, Cone, ClosingSpeed, KeepOut, Plume, PassiveSafety };
+enum class ApproachRule { None, Cone, ClosingSpeed, KeepOut, Plume, PassiveSafety, InvalidRules };
 
 inline const char* to_string(ApproachRule r) noexcept {
   switch (r) {
@@ -95,6 +96,7 @@ inline const char* to_string(ApproachRule r) noexcept {
     case ApproachRule::KeepOut: return "keep_out_sphere";
     case ApproachRule::Plume: return "plume";
     case ApproachRule::PassiveSafety: return "passive_safety";
+    case ApproachRule::InvalidRules: return "invalid_rules";
   }
   return "unknown";
 }
@@ -112,8 +114,12 @@ class ApproachConstraints {
       : rules_(rules), options_(options), n_(mean_motion_radps > 0.0 ? mean_motion_radps : 0.0) {
     if (!rules_.enabled) rules_ = ApproachRules{};
     fire_threshold_N_ = 1e-9 * craft.max_thrust_N;
+    invalid_ = rules_.validate();  // nullptr when not enabled
+    if (!invalid_ && rules_.enabled && rules_.passive_safety.enabled &&
+        !(rules_.passive_safety.horizon_s <= limits::kMaxPassiveSafetyHorizon_s)) invalid_ = "passive_safety.horizon_s";
   }
 
+  const char* invalid_rule() const noexcept { return invalid_; }  //!< nullptr or the unusable field (limits.hpp)
   const ApproachRules& rules() const noexcept { return rules_; }
   const ApproachCheckOptions& options() const noexcept { return options_; }
   double mean_motion_radps() const noexcept { return n_; }
@@ -183,7 +189,7 @@ class ApproachConstraints {
     const Eigen::Vector3d c = rules_.keep_out.center_m;
     const double H = rules_.passive_safety.horizon_s;
     if (n_ == 0.0) return line_min_distance(r - c, v, H) - rules_.keep_out.radius_m;
-    const int k = static_cast<int>(std::fmax(2048.0, std::ceil(H)));
+    const int k = static_cast<int>(std::fmin(limits::kMaxDriftReportSamples, std::fmax(2048.0, std::ceil(H))));
     double best = kInf, tbest = 0.0;
     for (int i = 0; i <= k; ++i) {
       const double t = H * i / k;
@@ -234,9 +240,11 @@ class ApproachConstraints {
     };
     constexpr int kStack = 64;
     Interval stack[kStack];
-    const int K = options_.drift_samples > 0 ? options_.drift_samples : 1;
+    const int K = options_.drift_samples > 0 ? std::min(options_.drift_samples, limits::kMaxDriftEvaluations / 2) : 1;
+    long evaluations = 0;  // the work meter
     const int max_depth = options_.max_drift_depth < 0 ? 0 : options_.max_drift_depth;
     auto sample = [&](double t, double& d, double& s) noexcept {
+      ++evaluations;
       const Eigen::Vector3d p = drift_position(r, v, t);
       d = (p - c).norm();
       s = drift_velocity(r, v, t).norm();
@@ -257,7 +265,8 @@ class ApproachConstraints {
         const double rr = std::fmax(iv.d0, iv.d1) + (c.norm());
         const double lip = std::fmax(iv.s0, iv.s1) + h * (4.0 * n_ * n_ * rr + 2.0 * n_ * std::fmax(iv.s0, iv.s1));
         if (0.5 * (iv.d0 + iv.d1 - lip * h) >= need) continue;  // proven clear
-        if (iv.depth >= max_depth || top + 2 > kStack) return false;  // undecided: unsafe
+        if (iv.depth >= max_depth || top + 2 > kStack || evaluations >= limits::kMaxDriftEvaluations)
+          return false;  // undecided (or out of work): unsafe
         const double tm = 0.5 * (iv.t0 + iv.t1);
         double dm = 0.0, sm = 0.0;
         sample(tm, dm, sm);
@@ -280,6 +289,7 @@ class ApproachConstraints {
   //! the plume needs a control and is not asked here.
   ApproachRule first_violation(const State& x) const noexcept {
     if (!rules_.enabled) return ApproachRule::None;
+    if (invalid_ != nullptr) return ApproachRule::InvalidRules;
     const Eigen::Vector3d r = x.segment<3>(kPos), v = x.segment<3>(kVel);
     if (!r.allFinite() || !v.allFinite()) return ApproachRule::Cone;
     const PointFlags f = point_flags(r, v);
@@ -473,6 +483,7 @@ class ApproachConstraints {
   }
 
   ApproachRules rules_{};
+  const char* invalid_ = nullptr;
   ApproachCheckOptions options_{};
   double n_ = 0.0;
   Eigen::Vector3d fire_threshold_N_ = Eigen::Vector3d::Zero();

@@ -38,6 +38,7 @@
 #include <Eigen/LU>
 
 #include "sbmpo/integrators.hpp"
+#include "sbmpo/spacecraft/limits.hpp"
 #include "sbmpo/spacecraft/dynamics/dynamics.hpp"
 #include "sbmpo/spacecraft/dynamics/free_space.hpp"
 #include "sbmpo/spacecraft/params.hpp"
@@ -234,6 +235,8 @@ class SpacecraftModel {
                            const Dynamics& dynamics = Dynamics{})
       : params_(params), checker_(std::move(checker)), options_(options), dynamics_(dynamics) {
     if (options_.substeps < 1) options_.substeps = 1;
+    // Bounded work per edge (issue 18, limits.hpp): substeps_for() never exceeds this either.
+    if (options_.substeps > limits::kMaxModelSubsteps) options_.substeps = limits::kMaxModelSubsteps;
     if (!(options_.max_rotation_per_substep_rad > 0.0))
       options_.max_rotation_per_substep_rad = ModelOptions{}.max_rotation_per_substep_rad;
     error_ = params_.validate();

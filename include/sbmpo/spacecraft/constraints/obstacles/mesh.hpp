@@ -78,7 +78,7 @@ class MeshGeometry {
     for (const auto& t : m.triangles) {
       Triangle tri;
       geometry::Aabb b;
-      for (int k = 0; k < 3; ++k) {
+      for (std::size_t k = 0; k < 3; ++k) {
         if (t[k] >= m.vertices.size()) return "file";
         tri.v[k] = spec.scale * m.vertices[t[k]];
         if (!tri.v[k].allFinite()) return "file";
