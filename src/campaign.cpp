@@ -256,10 +256,12 @@ int run_closed_loop(const ClosedLoopArgs& a) {
           const std::lock_guard<std::mutex> lock(error_mutex);
           if (first_error.empty()) first_error = err;
         }
-        r.states = {};
-        r.times_s = {};
-        r.applied = {};
-        r.commanded = {};
+        // Give the trajectory's memory back (`= {}` would keep the capacity): memory must not
+        // grow with the runs.
+        std::vector<sc::State>().swap(r.states);
+        std::vector<double>().swap(r.times_s);
+        std::vector<sc::Control>().swap(r.applied);
+        std::vector<sc::Control>().swap(r.commanded);
         rows.put(slot, RunRow{io::runs_csv_row(r, io::fnv1a64(text)), r.success});
         out.outcome = std::move(r);
       }

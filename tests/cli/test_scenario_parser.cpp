@@ -438,3 +438,14 @@ TEST(ScenarioParser, LongObstacleListErrorsNameTheSameItem) {
   EXPECT_EQ(parsed(aliased, true), parsed(aliased, false));
   EXPECT_EQ(parsed(aliased, true).find("error"), std::string::npos) << parsed(aliased, true).substr(0, 200);
 }
+
+TEST(ScenarioParser, DeepNestingIsNamedNotABadFile) {
+  const std::string text = "start: " + std::string(3000, '[') + std::string(3000, ']') + "\n";
+  try {
+    (void)io::parse_scenario(text, "deep.yaml", ".");
+    FAIL() << "accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("nesting deeper than"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("bad file"), std::string::npos) << e.what();
+  }
+}

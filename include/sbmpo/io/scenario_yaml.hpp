@@ -31,6 +31,7 @@
 
 #include <string>
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include "sbmpo/io/detail/obstacle_slices.hpp"
@@ -61,6 +62,11 @@ inline LoadedScenario parse_scenario(const std::string& yaml_text, const std::st
       }
     }
     documents = y::count_documents(yaml_text, 2);
+  } catch (const YAML::DeepRecursion& e) {  // yaml-cpp says only "bad file" (issue 18)
+    const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
+    const int col = e.mark.is_null() ? 0 : e.mark.column + 1;
+    throw ScenarioError(file, "", "YAML syntax error: nesting deeper than " + std::to_string(e.depth()) +
+                                      " levels (the parser's limit; a scenario nests a few)", line, col);
   } catch (const YAML::Exception& e) {
     const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
     const int col = e.mark.is_null() ? 0 : e.mark.column + 1;
