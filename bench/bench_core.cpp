@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <vector>
 
 #include "sbmpo/sbmpo.hpp"
@@ -30,8 +31,7 @@ sbmpo::ImplicitGrid make_grid(std::size_t cells) {
     res[j] = 0.5;
   }
   sbmpo::ImplicitGrid g;
-  g.configure(kDims, index, res);
-  g.reserve(cells);
+  if (!g.configure(kDims, index, res) || !g.reserve(cells)) std::abort();  // a benchmark without its grid
   return g;
 }
 
@@ -65,7 +65,7 @@ void BM_GridLookup(benchmark::State& state) {
   auto grid = make_grid(n);
   const auto key_of = [&](std::uint32_t id) noexcept { return grid.key(stored[id]); };
   for (std::size_t i = 0; i < n; ++i)
-    grid.assign(grid.key(stored[i]), static_cast<std::uint32_t>(i), key_of);
+    benchmark::DoNotOptimize(grid.assign(grid.key(stored[i]), static_cast<std::uint32_t>(i), key_of));
   std::size_t i = 0;
   for (auto _ : state) {
     const Vec& x = (i & 1) ? misses[i % n] : stored[i % n];
@@ -81,7 +81,7 @@ BENCHMARK(BM_GridLookup)->Arg(1 << 12)->Arg(1 << 20);
 void BM_HeapPushPop(benchmark::State& state) {
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   sbmpo::OpenList open;
-  open.reserve(n + 1);
+  if (!open.reserve(n + 1)) std::abort();
   sbmpo::Rng rng(4);
   for (std::size_t i = 0; i < n; ++i)
     open.push({1000.0 * rng.uniform01(), rng.uniform01(), static_cast<std::uint32_t>(i)});
@@ -103,7 +103,7 @@ BENCHMARK(BM_HeapPushPop)->Arg(1 << 10)->Arg(1 << 20);
 void BM_HeapPush(benchmark::State& state) {
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   sbmpo::OpenList open;
-  open.reserve(n);
+  if (!open.reserve(n)) std::abort();
   sbmpo::Rng rng(5);
   std::vector<double> keys(n);
   for (double& k : keys) k = 1000.0 * rng.uniform01();
@@ -122,7 +122,7 @@ BENCHMARK(BM_HeapPush)->Arg(1 << 16);
 void BM_HeapPop(benchmark::State& state) {
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   sbmpo::OpenList open;
-  open.reserve(n);
+  if (!open.reserve(n)) std::abort();
   sbmpo::Rng rng(6);
   std::vector<double> keys(n);
   for (double& k : keys) k = 1000.0 * rng.uniform01();

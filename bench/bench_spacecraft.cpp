@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <vector>
 
 #include "sbmpo/sbmpo.hpp"
@@ -110,10 +111,8 @@ void BM_NodeGeneration(benchmark::State& state) {
   for (int j = 0; j < 3; ++j) res[j] = 2.0, res[3 + j] = 0.1, res[10 + j] = 0.035;
   for (int j = 6; j < 10; ++j) res[j] = 0.17;
   sbmpo::ImplicitGrid grid;
-  grid.configure(13, index, res);
-  grid.reserve(kCap);
   sbmpo::OpenList open;
-  open.reserve(kCap);
+  if (!grid.configure(13, index, res) || !grid.reserve(kCap) || !open.reserve(kCap)) std::abort();
   const auto parents = sample_states(4096, 3);
   std::vector<sc::State> pool(kCap);  // the stored children, as the planner's node pool
   const auto key_of = [&](std::uint32_t id) noexcept { return grid.key(pool[id]); };
@@ -136,7 +135,7 @@ void BM_NodeGeneration(benchmark::State& state) {
     const std::size_t slot = grid.probe(key, key_of);
     if (grid.occupant(slot) != sbmpo::ImplicitGrid::kNone) ++dropped;
     pool[count] = next;
-    grid.set(slot, key, count, key_of);
+    benchmark::DoNotOptimize(grid.set(slot, key, count, key_of));
     const double hv = h(next);
     open.push({g + hv, hv, count});
     ++count;
