@@ -125,6 +125,19 @@ inline RunResult run_plan_exe(const std::vector<std::string>& args, const std::s
 
 namespace clitest {
 
+//! A scenario that plans for seconds (a closed cage, a large node budget): about 3 s to allocate
+//! the node pool, then several seconds of search.
+inline const char* const kSlowScenario =
+    "name: slow\nstart:\n  position: [-30.0, 0.0, 0.0]\ngoal:\n  position: [0.0, 0.0, 0.0]\n"
+    "obstacles:\n"
+    "  - box: {center: [-6.0, 0.0, 0.0], size: [1.0, 13.0, 13.0]}\n"
+    "  - box: {center: [6.0, 0.0, 0.0], size: [1.0, 13.0, 13.0]}\n"
+    "  - box: {center: [0.0, -6.0, 0.0], size: [13.0, 1.0, 13.0]}\n"
+    "  - box: {center: [0.0, 6.0, 0.0], size: [13.0, 1.0, 13.0]}\n"
+    "  - box: {center: [0.0, 0.0, -6.0], size: [13.0, 13.0, 1.0]}\n"
+    "  - box: {center: [0.0, 0.0, 6.0], size: [13.0, 13.0, 1.0]}\n"
+    "planner: {max_iterations: 100000000, max_nodes: 800000, time_budget_s: 60.0}\n";
+
 //! How to run the binary for the hostile-input tests (fork + exec, so limits and users apply).
 struct Spawn {
   std::vector<std::string> args;
@@ -137,6 +150,7 @@ struct Spawn {
   double signal_after_s = -1.0;  //!< send `signal` this long after the start
   std::function<bool()> signal_when;  //!< ... or as soon as this returns true (polled every 2 ms)
   int signal = 2;
+  std::vector<int> ignored_signals;  //!< set to SIG_IGN before exec (as nohup does for SIGHUP)
   double timeout_s = 60.0;  //!< SIGKILL after this long (code then -9)
 };
 
@@ -173,6 +187,7 @@ inline SpawnResult spawn(const Spawn& s) {
     if (s.gid >= 0 && ::setgid(static_cast<gid_t>(s.gid)) != 0) ::_exit(125);
     if (s.uid >= 0 && ::setuid(static_cast<uid_t>(s.uid)) != 0) ::_exit(125);
     for (const std::string& e : s.env) ::putenv(const_cast<char*>(e.c_str()));
+    for (const int sig : s.ignored_signals) ::signal(sig, SIG_IGN);
     std::vector<char*> argv;
     for (std::string& a : all) argv.push_back(a.data());
     argv.push_back(nullptr);
