@@ -39,9 +39,24 @@ const char* configure_error(const sc::RendezvousSettings& s) {
   return st == sbmpo::Status::Ok ? nullptr : p.invalid_parameter();
 }
 
-//! Runs `f` on a thread whose whole stack is `bytes`.
+//! The sanitizers pad every stack frame with red zones (several times the frame itself), so the
+//! 32 KiB bound is the Release build's; under AddressSanitizer the same code gets 8x the stack.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr std::size_t kSanitizerStackScale = 8;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr std::size_t kSanitizerStackScale = 8;
+#else
+constexpr std::size_t kSanitizerStackScale = 1;
+#endif
+#else
+constexpr std::size_t kSanitizerStackScale = 1;
+#endif
+
+//! Runs `f` on a thread whose whole stack is `bytes` (scaled under the sanitizers, see above).
 template <class F>
 bool on_small_stack(std::size_t bytes, F f) {
+  bytes *= kSanitizerStackScale;
   pthread_attr_t attr;
   pthread_attr_init(&attr);
   if (pthread_attr_setstacksize(&attr, bytes) != 0) return false;
