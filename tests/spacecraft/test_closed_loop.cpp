@@ -75,8 +75,8 @@ TEST(ClosedLoop, ZeroDispersionsOpenLoopEndsWhereThePlanEnds) {
   EXPECT_NEAR(out.duration_s, nominal.times_s.back(), 1e-9);
   EXPECT_EQ(out.replans, 0);
   EXPECT_TRUE(out.success);
-  // The truth was integrated at least 4 times finer than the plan's segments.
-  EXPECT_GE(out.states.size(), 4 * (nominal.states.size() - 1) + 1);
+  // One row per flown stretch (a plan segment: no replan cuts one here), and the last state.
+  EXPECT_EQ(out.states.size(), nominal.states.size());
   // Δv of the truth equals the plan's with perfect actuators.
   EXPECT_NEAR(out.delta_v_mps, f.planner.metrics(nominal).delta_v_mps, 1e-9);
 }

@@ -1,0 +1,83 @@
+#pragma once
+//! @file campaign_summary.hpp
+//! A closed-loop campaign's statistics over its runs (run_outcome.hpp): rates, spreads
+//! (median, p95, p99, max) of the figures, replan counts.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "sbmpo/spacecraft/flight/run_outcome.hpp"
+
+namespace sbmpo::spacecraft {
+
+//! p-quantile (p in [0, 1]) by linear interpolation between order statistics; 0 when empty.
+inline double quantile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = p * static_cast<double>(v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+struct Spread {
+  double p50 = 0.0, p95 = 0.0, p99 = 0.0, max = 0.0;
+};
+inline Spread spread(const std::vector<double>& v) {
+  Spread s;
+  if (v.empty()) return s;
+  s.p50 = quantile(v, 0.5);
+  s.p95 = quantile(v, 0.95);
+  s.p99 = quantile(v, 0.99);
+  s.max = *std::max_element(v.begin(), v.end());
+  return s;
+}
+
+//! A campaign's statistics over its runs.
+struct CampaignSummary {
+  int runs = 0, successes = 0, in_goal = 0, collisions = 0;
+  Spread delta_v_mps, position_error_m, velocity_error_mps, attitude_error_rad, rate_error_radps;
+  Spread replans_per_run, replan_latency_s, duration_s, initial_plan_latency_s;
+  int replans_unsolved = 0, replans_warm = 0, replans_total = 0, initial_plans_unsolved = 0;
+  double worst_clearance_m = std::numeric_limits<double>::infinity();
+  double success_rate() const noexcept { return runs > 0 ? static_cast<double>(successes) / runs : 0.0; }
+};
+
+inline CampaignSummary summarize(const std::vector<RunOutcome>& runs) {
+  CampaignSummary s;
+  std::vector<double> dv, pe, ve, ae, we, rp, lat, du, init;
+  for (const RunOutcome& r : runs) {
+    ++s.runs;
+    s.successes += r.success ? 1 : 0;
+    s.in_goal += r.in_goal ? 1 : 0;
+    s.collisions += r.collision_free ? 0 : 1;
+    s.replans_unsolved += r.replans_unsolved;
+    s.replans_warm += r.replans_warm;
+    s.replans_total += r.replans;
+    s.initial_plans_unsolved += (r.initial_plan_latency_s > 0.0 && !r.initial_plan_solved) ? 1 : 0;
+    init.push_back(r.initial_plan_latency_s);
+    s.worst_clearance_m = std::min(s.worst_clearance_m, r.min_clearance_m);
+    dv.push_back(r.delta_v_mps);
+    pe.push_back(r.final_errors.position_m);
+    ve.push_back(r.final_errors.velocity_mps);
+    ae.push_back(r.final_errors.attitude_rad);
+    we.push_back(r.final_errors.angular_velocity_radps);
+    rp.push_back(static_cast<double>(r.replans));
+    du.push_back(r.duration_s);
+    lat.insert(lat.end(), r.replan_latency_s.begin(), r.replan_latency_s.end());
+  }
+  s.delta_v_mps = spread(dv);
+  s.position_error_m = spread(pe);
+  s.velocity_error_mps = spread(ve);
+  s.attitude_error_rad = spread(ae);
+  s.rate_error_radps = spread(we);
+  s.replans_per_run = spread(rp);
+  s.replan_latency_s = spread(lat);
+  s.duration_s = spread(du);
+  s.initial_plan_latency_s = spread(init);
+  return s;
+}
+
+}  // namespace sbmpo::spacecraft

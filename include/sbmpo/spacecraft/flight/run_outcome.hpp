@@ -1,0 +1,52 @@
+#pragma once
+//! @file run_outcome.hpp
+//! What one closed-loop run (closed_loop.hpp, simulate_run) gives back: its verdict, its
+//! figures and, when recorded, the executed truth. Units SI, frames as in state.hpp.
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "sbmpo/spacecraft/flight/actuator.hpp"
+#include "sbmpo/spacecraft/goal.hpp"
+#include "sbmpo/spacecraft/state.hpp"
+
+namespace sbmpo::spacecraft {
+
+//! The per-run draws: the dispersed true start and what the actuator model drew (identity
+//! values for an actuator model without ActuatorDraws).
+struct RunDraws {
+  State start = State::Zero();                                     //!< dispersed true start
+  Eigen::Vector3d thrust_scale = Eigen::Vector3d::Ones();          //!< 1 + e_k
+  Quat thrust_misalignment = quat_identity();                      //!< body to body
+  Eigen::Vector3d torque_scale = Eigen::Vector3d::Ones();          //!< 1 + f_k
+};
+
+struct RunOutcome {
+  int index = 0;
+  std::uint64_t seed = 0;
+  bool success = false;
+  bool in_goal = false;          //!< true final state inside the goal tolerance
+  bool collision_free = true;    //!< every state and edge check passed
+  double first_violation_time_s = -1.0;
+  double duration_s = 0.0;
+  double delta_v_mps = 0.0;      //!< sum |applied thrust| dt / m along the truth
+  GoalErrors final_errors{};
+  double min_clearance_m = std::numeric_limits<double>::infinity();  //!< when the checker has min_clearance
+  int replans = 0;               //!< in-flight replans attempted (t > 0)
+  int replans_unsolved = 0;      //!< of those, how many kept the old plan
+  int replans_warm = 0;          //!< of those, how many had the warm start as first incumbent
+  std::vector<double> replan_latency_s;  //!< planning_time_s of each in-flight replan
+  std::vector<double> cold_latency_s;    //!< cold_probe: planning_time_s of the cold plans
+  int cold_unsolved = 0;                 //!< cold_probe: cold plans that found nothing
+  bool initial_plan_solved = false;      //!< the t = 0 plan from the estimated start (closed loop)
+  double initial_plan_latency_s = 0.0;
+  RunDraws draws;
+  // The executed truth: states[i] at times_s[i]; commanded[i] / applied[i] held to times_s[i+1]
+  // (the last row's are zero). Body frame controls, N and N m.
+  std::vector<State> states;
+  std::vector<double> times_s;
+  std::vector<Control> commanded, applied;
+};
+
+}  // namespace sbmpo::spacecraft
