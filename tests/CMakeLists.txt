@@ -26,12 +26,13 @@ endfunction()
 file(GLOB SBMPO_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 file(GLOB SBMPO_SC_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/spacecraft/*.cpp)
 file(GLOB SBMPO_CONSTRAINT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/constraints/*.cpp)
+file(GLOB SBMPO_FLIGHT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/flight/*.cpp)
 # The sanitizer build (CI) leaves out the pure-arithmetic suites (closed forms, heuristic
 # bounds), which the Release build runs: memory errors live in the planner, the checkers, the
 # connector and the buffers, and the sanitizer build must stay short.
 set(SBMPO_NOT_SANITIZED test_cw_closed_form test_heuristic_backward test_heuristic_consistency
     test_sc_heuristics_1d test_sc_heuristics_3d test_sc_goal_costs)
-foreach(t ${SBMPO_CORE_TESTS} ${SBMPO_SC_TESTS} ${SBMPO_CONSTRAINT_TESTS})
+foreach(t ${SBMPO_CORE_TESTS} ${SBMPO_SC_TESTS} ${SBMPO_CONSTRAINT_TESTS} ${SBMPO_FLIGHT_TESTS})
   get_filename_component(_name ${t} NAME_WE)
   if(SBMPO_SANITIZE AND _name IN_LIST SBMPO_NOT_SANITIZED)
     continue()

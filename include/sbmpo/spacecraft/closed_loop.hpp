@@ -143,8 +143,8 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
     std::mt19937_64 g(stream_seed(seed, RandomStream::Start));
     out.draws.start = perturb_gaussian(nominal_start, opt.dispersions.start(), g);
   }
-  actuator.reset(seed);
-  navigation.reset(seed);
+  actuator.reset(stream_seed(seed, RandomStream::Actuator));
+  navigation.reset(stream_seed(seed, RandomStream::Navigation));
   if constexpr (detail::closed_loop::has_actuator_draws<Actuator>::value) {
     const ActuatorDraws& a = actuator.draws();
     out.draws.thrust_scale = a.thrust_scale;

@@ -75,7 +75,6 @@ class DispersedActuator {
 
   void reset(std::uint64_t stream_seed) noexcept {
     std::mt19937_64 g(stream_seed);
-    g.discard(24);  // TEMPORARY (seams commit): continue the run seed's sequence after the start
     draw(g);
   }
   //! Draw this run's dispersions from `g` (9 Gaussians: thrust scale, misalignment, torque).

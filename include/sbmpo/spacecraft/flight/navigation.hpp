@@ -82,18 +82,8 @@ class WhiteNoiseNavigation {
   WhiteNoiseNavigation() = default;
   explicit WhiteNoiseNavigation(const StateSigmas& sigmas) noexcept : sigmas_(sigmas) {}
 
-  void reset(std::uint64_t stream_seed) noexcept {
-    g_.seed(stream_seed);
-    g_.discard(42);  // TEMPORARY (seams commit): continue the run seed's sequence after the start and actuators
-  }
-  State estimate(const State& x_T, double /*t_s*/) noexcept {
-    // TEMPORARY (seams commit): the order the previous code's unsequenced arguments got from GCC
-    const Eigen::Vector3d dw = gaussian3(g_, sigmas_.angular_velocity_radps);
-    const Eigen::Vector3d dphi = gaussian3(g_, sigmas_.attitude_rad);
-    const Eigen::Vector3d dv = gaussian3(g_, sigmas_.velocity_mps);
-    const Eigen::Vector3d dr = gaussian3(g_, sigmas_.position_m);
-    return perturb_state(x_T, dr, dv, dphi, dw);
-  }
+  void reset(std::uint64_t stream_seed) noexcept { g_.seed(stream_seed); }
+  State estimate(const State& x_T, double /*t_s*/) noexcept { return perturb_gaussian(x_T, sigmas_, g_); }
   const StateSigmas& sigmas() const noexcept { return sigmas_; }
 
  private:
