@@ -18,15 +18,19 @@
 //!    (ModelPlant: RK4 with `refinement` >= 4 times the planner model's sub-steps), actuators
 //!    dispersed for the whole run (DispersedActuator: per-axis thrust scale, a fixed thrust
 //!    misalignment, per-axis torque scale) and white-noise navigation (WhiteNoiseNavigation);
-//!  - closed loop: at replan_every_s, 2 replan_every_s, ... (in flight, `replan_budget_s`; and
-//!    at t = 0 with `initial_budget_s` when replan_at_start) the planner replans
-//!    from the navigation estimate, warm-started from the remainder of the plan being
-//!    flown; when a replan finds nothing the plan being flown is kept; open loop: the nominal
-//!    plan is flown as it is;
+//!  - closed loop: guidance (flight/guidance.hpp) runs one cycle per control period (or per
+//!    plan segment without a control rate) from the navigation estimate: it replans at
+//!    replan_every_s, 2 replan_every_s, ... (warm-started from the rest of the plan being
+//!    flown; at t = 0 too with replan_at_start, budget initial_budget_s), certifies the plan
+//!    being flown (supervise), falls back (coast, avoid, hold) when no certified plan is
+//!    available and resumes on the next certified replan, and commands the tracking law about
+//!    the plan (control_rate_hz > 0) or the plan's controls as they are; open loop: the nominal
+//!    plan's controls as they are, nothing else;
 //!  - the truth is recorded and checked once per actuator piece: each row of the executed
 //!    trajectory holds one applied control;
 //!  - the run stops at the end of the plan being flown (a plan whose start is already inside the
-//!    goal ends at once), or at `max_time_factor` times the nominal duration;
+//!    goal ends at once; a fallback is not a plan), or at `max_time_factor` times the nominal
+//!    duration;
 //!  - success: the true final state is inside the goal tolerance, and every truth sample passed
 //!    the checker's state check and every truth piece its edge check (edge_collision_free
 //!    when the checker has it: the geometric test, not the eq. (10) pruning rule). Give the
@@ -50,6 +54,7 @@
 #include "sbmpo/spacecraft/flight/actuator.hpp"
 #include "sbmpo/spacecraft/flight/campaign_summary.hpp"
 #include "sbmpo/spacecraft/flight/checks.hpp"
+#include "sbmpo/spacecraft/flight/guidance.hpp"
 #include "sbmpo/spacecraft/flight/navigation.hpp"
 #include "sbmpo/spacecraft/flight/plant.hpp"
 #include "sbmpo/spacecraft/flight/random.hpp"
@@ -106,12 +111,32 @@ struct ClosedLoopOptions {
   //! Benchmark probe: before each in-flight replan, also plan COLD (no warm start) from the same
   //! estimate with the same budget, and record its latency (the run still flies the warm plan).
   bool cold_probe = false;
+  //! Tracking control between replans (flight/tracking.hpp), Hz; 0: the plan's controls held
+  //! as they are over each segment (no feedback).
+  double control_rate_hz = 0.0;
+  bool supervise = true;           //!< certify every cycle and fall back (flight/guidance.hpp)
+  double retry_every_s = 10.0;     //!< replan attempts while a fallback is flown, s
+  SupervisorOptions supervisor{};  //!< certification horizon, abort horizon, fallback candidates
+  TrackingDesign tracking{};       //!< how the tracking gains are chosen from the vehicle
+
+  //! The guidance these options fly (open loop: no replan, no supervisor, no feedback).
+  GuidanceOptions guidance() const noexcept {
+    GuidanceOptions g;
+    g.replan = replan;
+    g.replan_every_s = replan_every_s;
+    g.replan_budget_s = replan_budget_s;
+    g.replan_at_start = replan_at_start;
+    g.initial_budget_s = initial_budget_s;
+    g.control_rate_hz = replan ? control_rate_hz : 0.0;
+    g.supervise = replan && supervise;
+    g.retry_every_s = retry_every_s;
+    g.tracking = tracking;
+    g.supervisor = supervisor;
+    return g;
+  }
 };
 
 namespace detail::closed_loop {
-
-using detail::flight::clearance_of;
-using detail::flight::edge_ok;
 
 template <class A, class = void>
 struct has_actuator_draws : std::false_type {};
@@ -136,6 +161,8 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
   static_assert(check_plant<Plant>::value, "Plant interface (flight/plant.hpp): reset, advance, state, time_s");
   static_assert(check_actuator<Actuator>::value, "Actuator interface (flight/actuator.hpp): reset, apply");
   static_assert(check_navigation<Navigation>::value, "Navigation interface (flight/navigation.hpp): reset, estimate");
+  using detail::flight::clearance_of;
+  using detail::flight::edge_ok;
   RunOutcome out;
   out.index = index;
   out.seed = seed;
@@ -152,28 +179,56 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
     out.draws.torque_scale = a.torque_scale;
   }
   const double mass_kg = replanner.planner().craft().mass_kg;
+  if (replanner.planner().model() == nullptr) return out;  // an unconfigured planner: nothing to fly
 
-  replanner.adopt(nominal);
-  const double nominal_end = replanner.end_time_s();
-  const double t_cap = opt.max_time_factor * std::max(nominal_end, 1.0);
-  const double period = opt.replan_every_s > 0.0 ? opt.replan_every_s : 1e300;
-  double next_replan = !opt.replan ? 1e300 : opt.replan_at_start ? 0.0 : period;
+  Guidance<Checker, Dynamics> guidance(replanner, opt.guidance());
+  guidance.start(nominal, 0.0);
+  const double t_cap = opt.max_time_factor * std::max(replanner.end_time_s(), 1.0);
 
   plant.reset(out.draws.start, 0.0);
   State x = plant.state();
   double t = 0.0;
+  FlightMode mode = FlightMode::Nominal;
+  State est = x;
   const auto record = [&](const State& s, double ts, const Control& uc, const Control& ua) {
     if (!opt.record_trajectory) return;
     out.states.push_back(s);
     out.times_s.push_back(ts);
     out.commanded.push_back(uc);
     out.applied.push_back(ua);
+    out.estimates.push_back(est);
+    out.modes.push_back(mode);
   };
   const auto check_state = [&](const State& s, double ts) {
-    out.min_clearance_m = std::min(out.min_clearance_m, detail::closed_loop::clearance_of(truth_checker, s));
+    const double c = clearance_of(truth_checker, s);
+    out.min_clearance_m = std::min(out.min_clearance_m, c);
+    if (is_fallback(mode)) out.fallback_min_clearance_m = std::min(out.fallback_min_clearance_m, c);
     if (out.collision_free && !truth_checker.state_valid(s)) {
       out.collision_free = false;
       out.first_violation_time_s = ts;
+    }
+  };
+  const auto tally = [&](const CycleReport& c) {
+    ++out.cycles;
+    out.saturated_cycles += c.saturated ? 1 : 0;
+    out.certification_failures += c.certification_failed ? 1 : 0;
+    const ReplanReport& r = c.replan;
+    if (r.cause != ReplanCause::None) {
+      if (r.initial) {
+        out.initial_plan_solved = r.solved;
+        out.initial_plan_latency_s = r.latency_s;
+      } else {
+        ++out.replans;
+        out.replan_latency_s.push_back(r.latency_s);
+        if (!r.solved) ++out.replans_unsolved;
+        if (r.solved && !r.certified) ++out.replans_uncertified;
+        if (r.warm) ++out.replans_warm;
+      }
+    }
+    if (c.fallback_entered) {
+      ++out.fallbacks[static_cast<int>(c.fallback.mode)];
+      if (opt.record_trajectory)
+        out.fallback_events.push_back({t, c.fallback.mode, est.segment<3>(kPos), c.fallback.predicted_clearance_m});
     }
   };
   check_state(x, 0.0);
@@ -181,45 +236,22 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
   constexpr double kEps = 1e-9;
   ActuatorPiece pieces[kMaxActuatorPieces];
   for (int guard = 0; guard < 10000000; ++guard) {
-    if (t >= next_replan - kEps) {
-      const State est = navigation.estimate(x, t);
-      const bool initial = t <= kEps;
-      const double budget = initial && opt.initial_budget_s > 0.0 ? opt.initial_budget_s : opt.replan_budget_s;
-      if (opt.cold_probe && !initial) {
-        if (budget > 0.0) replanner.planner().set_time_budget_s(budget);
-        const auto& c = replanner.planner().plan(est);
-        out.cold_latency_s.push_back(c.planning_time_s);
-        if (!c.solved()) ++out.cold_unsolved;
-      }
-      const auto& r = replanner.replan(est, t, budget);
-      if (initial) {
-        out.initial_plan_solved = r.solved();
-        out.initial_plan_latency_s = r.planning_time_s;
-      } else {
-        ++out.replans;
-        out.replan_latency_s.push_back(r.planning_time_s);
-        if (!r.solved()) ++out.replans_unsolved;
-        if (r.warm_started) ++out.replans_warm;
-      }
-      next_replan += period;
-      while (next_replan <= t + kEps) next_replan += period;
+    est = navigation.estimate(x, t);
+    if (opt.cold_probe && t > kEps && guidance.replan_due(t)) {
+      const double budget = opt.replan_budget_s;
+      if (budget > 0.0) replanner.planner().set_time_budget_s(budget);
+      const auto& c = replanner.planner().plan(est);
+      out.cold_latency_s.push_back(c.planning_time_s);
+      if (!c.solved()) ++out.cold_unsolved;
     }
-    const double t_end = std::min(replanner.end_time_s(), t_cap);
-    if (t >= t_end - kEps) break;
-    // The segment under way on the adopted plan's clock, and where this stretch stops.
-    const double off = replanner.plan_time_offset_s();
-    const std::vector<double>& ts = replanner.times_s();
-    std::size_t i = 0;
-    while (i + 1 < ts.size() && ts[i + 1] + off <= t + kEps) ++i;
-    if (i >= replanner.controls().size()) break;
-    const Control uc = replanner.controls()[i];
-    const double seg_end = ts[i + 1] + off;
-    const double stop = std::min({seg_end, next_replan, t_end});
+    const CycleReport& c = guidance.cycle(t, est);
+    mode = c.mode;
+    tally(c);
+    if (c.plan_finished || t >= t_cap - kEps) break;
+    double stop = std::min(c.hold_until_s, t_cap);
+    if (!(stop - t > kEps)) stop = t + 1e-6;  // a sliver below the tolerance: step over it
+    const Control uc = c.command_body;
     const double dt = stop - t;
-    if (!(dt > kEps)) {
-      t = stop;  // a sliver below the tolerance: skip it
-      continue;
-    }
     const int n_pieces = std::clamp(actuator.apply(uc, dt, pieces), 1, kMaxActuatorPieces);
     for (int p = 0; p < n_pieces; ++p) {
       const Control& ua = pieces[p].applied_body;
@@ -230,7 +262,8 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
       const State nx = plant.state();
       const double nt = p + 1 == n_pieces ? stop : t + h;
       out.delta_v_mps += ua.segment<3>(kThrust).norm() * (nt - t) / mass_kg;
-      if (out.collision_free && !detail::closed_loop::edge_ok(truth_checker, x, ua, nx, nt - t)) {
+      if (is_fallback(mode)) out.fallback_time_s += nt - t;
+      if (out.collision_free && !edge_ok(truth_checker, x, ua, nx, nt - t)) {
         out.collision_free = false;
         out.first_violation_time_s = t;
       }

@@ -60,6 +60,15 @@ class Replanner {
   //! x_now; its times restart at 0 (plan_time_offset_s() gives the old clock's t_now). When the
   //! new plan is not solved, the old one stays adopted and is returned by control_at().
   const ResultType& replan(const State& x_now, double t_now_s, double budget_s) noexcept {
+    const ResultType& r = propose(x_now, t_now_s, budget_s);
+    if (r.solved()) accept(r, t_now_s);
+    return r;
+  }
+
+  //! replan() without adopting anything: the warm-started plan from x_now at t_now_s, for the
+  //! caller to check before accept() (flight/guidance.hpp certifies it first). The adopted plan
+  //! stays as it was.
+  const ResultType& propose(const State& x_now, double t_now_s, double budget_s) noexcept {
     // The remainder of the adopted plan from t_now: the segment under way, shortened, then the
     // rest as it was.
     const double t_rel = t_now_s - t_offset_s_;
@@ -74,12 +83,14 @@ class Replanner {
       ++n;
     }
     if (budget_s > 0.0) planner_->set_time_budget_s(budget_s);
-    const ResultType& r = planner_->plan_warm(x_now, warm_u_, warm_dt_, n);
-    if (r.solved()) {
-      adopt(r);
-      t_offset_s_ = t_now_s;
-    }
-    return r;
+    return planner_->plan_warm(x_now, warm_u_, warm_dt_, n);
+  }
+
+  //! Adopt `r`, a plan from the state at t_now_s, as the plan being flown (its t = 0 at
+  //! t_now_s on the plan clock; no allocation).
+  void accept(const ResultType& r, double t_now_s) noexcept {
+    adopt(r);
+    t_offset_s_ = t_now_s;
   }
 
   //! The control the adopted plan holds at `t_s` (plan clock), and whether the plan still has

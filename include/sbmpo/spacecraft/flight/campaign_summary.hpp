@@ -42,6 +42,11 @@ struct CampaignSummary {
   Spread replans_per_run, replan_latency_s, duration_s, initial_plan_latency_s;
   int replans_unsolved = 0, replans_warm = 0, replans_total = 0, initial_plans_unsolved = 0;
   double worst_clearance_m = std::numeric_limits<double>::infinity();
+  int replans_uncertified = 0, certification_failures = 0;
+  int fallbacks[kFlightModes] = {};  //!< fallbacks entered, by kind, over all runs
+  int runs_with_fallback = 0;        //!< runs that entered at least one fallback
+  //! Lowest truth clearance while a fallback was flown, over all runs, m (+inf: none flown).
+  double worst_fallback_clearance_m = std::numeric_limits<double>::infinity();
   double success_rate() const noexcept { return runs > 0 ? static_cast<double>(successes) / runs : 0.0; }
 };
 
@@ -59,6 +64,11 @@ inline CampaignSummary summarize(const std::vector<RunOutcome>& runs) {
     s.initial_plans_unsolved += (r.initial_plan_latency_s > 0.0 && !r.initial_plan_solved) ? 1 : 0;
     init.push_back(r.initial_plan_latency_s);
     s.worst_clearance_m = std::min(s.worst_clearance_m, r.min_clearance_m);
+    s.replans_uncertified += r.replans_uncertified;
+    s.certification_failures += r.certification_failures;
+    for (int k = 0; k < kFlightModes; ++k) s.fallbacks[k] += r.fallbacks[k];
+    s.runs_with_fallback += r.fallbacks_total() > 0 ? 1 : 0;
+    s.worst_fallback_clearance_m = std::min(s.worst_fallback_clearance_m, r.fallback_min_clearance_m);
     dv.push_back(r.delta_v_mps);
     pe.push_back(r.final_errors.position_m);
     ve.push_back(r.final_errors.velocity_mps);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sbmpo/spacecraft/flight/actuator.hpp"
+#include "sbmpo/spacecraft/flight/supervisor.hpp"
 #include "sbmpo/spacecraft/goal.hpp"
 #include "sbmpo/spacecraft/state.hpp"
 
@@ -20,6 +21,14 @@ struct RunDraws {
   Eigen::Vector3d thrust_scale = Eigen::Vector3d::Ones();          //!< 1 + e_k
   Quat thrust_misalignment = quat_identity();                      //!< body to body
   Eigen::Vector3d torque_scale = Eigen::Vector3d::Ones();          //!< 1 + f_k
+};
+
+//! A fallback entered during a run.
+struct FallbackEvent {
+  double time_s = 0.0;
+  FlightMode mode = FlightMode::Hold;                      //!< Coast, Avoid or Hold
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();    //!< the estimate's, target frame
+  double predicted_clearance_m = 0.0;                      //!< FallbackChoice's (NaN for Hold)
 };
 
 struct RunOutcome {
@@ -41,12 +50,29 @@ struct RunOutcome {
   int cold_unsolved = 0;                 //!< cold_probe: cold plans that found nothing
   bool initial_plan_solved = false;      //!< the t = 0 plan from the estimated start (closed loop)
   double initial_plan_latency_s = 0.0;
+  int replans_uncertified = 0;   //!< in-flight replans solved but not certified (not flown)
+  int certification_failures = 0;  //!< cycles whose plan being flown was not certified
+  int fallbacks[kFlightModes] = {};  //!< fallbacks entered, by kind (Coast, Avoid, Hold)
+  double fallback_time_s = 0.0;  //!< time flown in a fallback
+  //! Lowest truth obstacle clearance while a fallback was flown, m (+inf: none flown).
+  double fallback_min_clearance_m = std::numeric_limits<double>::infinity();
+  std::vector<FallbackEvent> fallback_events;
+  int cycles = 0;                //!< guidance cycles
+  int saturated_cycles = 0;      //!< of those, how many the tracking law clipped
   RunDraws draws;
   // The executed truth: states[i] at times_s[i]; commanded[i] / applied[i] held to times_s[i+1]
-  // (the last row's are zero). Body frame controls, N and N m.
+  // (the last row's are zero), flown in modes[i] from the estimate estimates[i] (the cycle's).
+  // Body frame controls, N and N m.
   std::vector<State> states;
   std::vector<double> times_s;
   std::vector<Control> commanded, applied;
+  std::vector<State> estimates;
+  std::vector<FlightMode> modes;
+
+  int fallbacks_total() const noexcept {
+    return fallbacks[static_cast<int>(FlightMode::Coast)] + fallbacks[static_cast<int>(FlightMode::Avoid)] +
+           fallbacks[static_cast<int>(FlightMode::Hold)];
+  }
 };
 
 }  // namespace sbmpo::spacecraft

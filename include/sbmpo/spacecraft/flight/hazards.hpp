@@ -1,0 +1,133 @@
+#pragma once
+//! @file hazards.hpp
+//! What a fallback must stay clear of: the obstacles and the keep-out zones, and nothing else
+//! (a passive coast that leaves the approach corridor, or closes faster than the approach's
+//! speed rule, is still safe: those rules shape a nominal approach, not an abort).
+//!
+//! `hazards_of(checker)` gives the hazard checker of a problem's whole checker:
+//!  - sbmpo::AllOf<ObstacleField, ApproachConstraints> (the CLI's environment): the obstacles
+//!    with their planning margin (clearance_m) and the keep-out sphere outside the corridor
+//!    with the approach's distance margin (ApproachCheckOptions::distance_margin_m);
+//!  - any other checker: that checker itself (all of its rules are hazards).
+//! The result refers to the checker (pointers): keep the checker alive and in place.
+//!
+//! A hazard checker is a Checker (model.hpp) with, optionally, `double min_clearance(const
+//! State&) const` (m; < 0 inside): the supervisor ranks avoidance manoeuvres by it. All queries
+//! are noexcept, allocation-free and bounded.
+
+#include <cmath>
+#include <limits>
+#include <type_traits>
+#include <utility>
+
+#include "sbmpo/constraints.hpp"
+#include "sbmpo/spacecraft/constraints/approach_constraints.hpp"
+#include "sbmpo/spacecraft/constraints/obstacle_field.hpp"
+#include "sbmpo/spacecraft/state.hpp"
+
+namespace sbmpo::spacecraft {
+
+//! The keep-out sphere of a set of approach rules as a hazard: |r - center| >= radius +
+//! distance margin outside the corridor (approach.hpp), at states and along edges. An edge is
+//! checked on its chord with the sag allowance |v_b - v_a| dt / 8 (the largest distance of a
+//! constant-acceleration arc from its chord); no sphere, or rules off: everything is clear.
+class KeepOutHazard {
+ public:
+  KeepOutHazard() = default;
+  explicit KeepOutHazard(const ApproachConstraints* rules) noexcept : rules_(rules) {}
+
+  bool state_valid(const State& x) const noexcept {
+    return !active() || min_clearance(x) >= margin_m();
+  }
+  bool edge_valid(const State& from, const State& to, double dt_s) const noexcept {
+    if (!active()) return true;
+    if (!state_valid(to)) return false;
+    const Eigen::Vector3d a = from.segment<3>(kPos), b = to.segment<3>(kPos);
+    const Eigen::Vector3d c = rules_->rules().keep_out.center_m;
+    if (rules_->in_corridor(a) && rules_->in_corridor(b)) return true;
+    const Eigen::Vector3d ab = b - a;
+    const double L2 = ab.squaredNorm();
+    const double s = L2 > 0.0 ? std::fmin(1.0, std::fmax(0.0, (c - a).dot(ab) / L2)) : 0.0;
+    const Eigen::Vector3d p = a + s * ab;
+    if (rules_->in_corridor(p)) return true;
+    const double sag = (to.segment<3>(kVel) - from.segment<3>(kVel)).norm() * std::fabs(dt_s) / 8.0;
+    return (p - c).norm() - sag >= rules_->rules().keep_out.radius_m + margin_m();
+  }
+  //! |r - center| - radius (m), +inf inside the corridor or without a sphere.
+  double min_clearance(const State& x) const noexcept {
+    if (!active()) return std::numeric_limits<double>::infinity();
+    return rules_->keep_out_margin_m(x.segment<3>(kPos));
+  }
+
+ private:
+  bool active() const noexcept {
+    return rules_ != nullptr && rules_->enabled() && rules_->rules().keep_out.enabled;
+  }
+  double margin_m() const noexcept { return rules_->options().distance_margin_m; }
+  const ApproachConstraints* rules_ = nullptr;
+};
+
+//! Obstacles and keep-out zones (file comment).
+class ObstacleHazards {
+ public:
+  ObstacleHazards(const ObstacleField* obstacles, const ApproachConstraints* rules) noexcept
+      : obstacles_(obstacles), keep_out_(rules) {}
+
+  bool state_valid(const State& x) const noexcept { return obstacles_->state_valid(x) && keep_out_.state_valid(x); }
+  bool edge_valid(const State& from, const State& to, double dt_s) const noexcept {
+    return obstacles_->edge_collision_free(from, to, dt_s) && keep_out_.edge_valid(from, to, dt_s);
+  }
+  bool edge_valid(const State& from, const Control& u, const State& to, double dt_s) const noexcept {
+    return obstacles_->edge_collision_free(from, u, to, dt_s) && keep_out_.edge_valid(from, to, dt_s);
+  }
+  //! The smaller of the obstacle clearance (the box's Euclidean distance) and the keep-out one, m.
+  double min_clearance(const State& x) const noexcept {
+    return std::fmin(obstacles_->min_clearance(x), keep_out_.min_clearance(x));
+  }
+
+ private:
+  const ObstacleField* obstacles_;
+  KeepOutHazard keep_out_;
+};
+
+//! Any checker, by reference, as its own hazard checker.
+template <class C>
+class CheckerHazards {
+ public:
+  explicit CheckerHazards(const C* c) noexcept : c_(c) {}
+  bool state_valid(const State& x) const noexcept { return static_cast<bool>(c_->state_valid(x)); }
+  bool edge_valid(const State& from, const State& to, double dt_s) const noexcept {
+    return sbmpo::detail::constraints::collision_free(*c_, from, to, dt_s);
+  }
+  bool edge_valid(const State& from, const Control& u, const State& to, double dt_s) const noexcept {
+    return sbmpo::detail::constraints::collision_free(*c_, from, u, to, dt_s);
+  }
+  const C& checker() const noexcept { return *c_; }
+
+ private:
+  const C* c_;
+};
+
+inline ObstacleHazards hazards_of(const sbmpo::AllOf<ObstacleField, ApproachConstraints>& c) noexcept {
+  return ObstacleHazards(&c.get<0>(), &c.get<1>());
+}
+inline ObstacleHazards hazards_of(const ObstacleField& c) noexcept { return ObstacleHazards(&c, nullptr); }
+template <class C>
+CheckerHazards<C> hazards_of(const C& c) noexcept {
+  return CheckerHazards<C>(&c);
+}
+
+//! The unit axis of the docking port (out of the port, T) when the checker has approach rules
+//! with a port, else zero.
+inline Eigen::Vector3d approach_axis_of(const sbmpo::AllOf<ObstacleField, ApproachConstraints>& c) noexcept {
+  return c.get<1>().enabled() ? c.get<1>().rules().port_axis : Eigen::Vector3d::Zero();
+}
+inline Eigen::Vector3d approach_axis_of(const ApproachConstraints& c) noexcept {
+  return c.enabled() ? c.rules().port_axis : Eigen::Vector3d::Zero();
+}
+template <class C>
+Eigen::Vector3d approach_axis_of(const C&) noexcept {
+  return Eigen::Vector3d::Zero();
+}
+
+}  // namespace sbmpo::spacecraft

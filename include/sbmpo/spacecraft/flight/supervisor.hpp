@@ -1,0 +1,287 @@
+#pragma once
+//! @file supervisor.hpp
+//! The safety supervisor: certifies the trajectory about to be flown, and finds a verified
+//! fallback when it cannot be certified. Library code for flight software: no I/O, no
+//! allocation, no exceptions, every call bounded (by the horizons and max_prediction_steps).
+//!
+//! ### Certification (certify)
+//! The trajectory about to be flown is the closed loop of the tracking law (tracking.hpp) about
+//! the plan, predicted from the current ESTIMATE with the planner's own model (the nominal
+//! dynamics, no dispersion) at the control period (cut at the plan's segment ends), up to
+//! `certify_horizon_s` ahead or the plan's end. It is certified when every predicted state and
+//! every predicted edge (with its control) passes the problem's whole checker: the obstacles
+//! with their planning margin and every approach rule (cone, closing speed, keep-out, plume,
+//! passive safety), as the planner itself checks them.
+//!
+//! ### Fallbacks (choose_fallback), in this order
+//!  1. Coast: free drift (no thrust, no torque) from the estimate stays clear of the HAZARDS
+//!     (hazards.hpp: the obstacles and keep-out zones) for `abort_horizon_s`.
+//!  2. Avoid: a burn at the full thrust the box allows along a fixed direction in T, for one of
+//!     `avoid_burn_s` seconds, then free drift for `abort_horizon_s`; the candidate directions
+//!     are: away from the nearest hazard (the clearance's gradient), radial out (+x), radial in
+//!     (-x), out of plane (+z, -z), back along the approach axis (the port's axis when the
+//!     problem has a port, else from the goal toward the chaser). Each is predicted (burn and
+//!     drift) and kept only when clear; of the kept ones, the one whose prediction keeps the
+//!     largest worst clearance is flown (ties: the first in the order above).
+//!  3. Hold: brake along -v at full thrust until |v| < hold_speed_mps, then keep station at
+//!     that point (the tracking law's gains about a fixed point, with the natural acceleration
+//!     cancelled). Not verified: it is what remains.
+//! Predictions use the planner's model at `abort_step_s` steps; "clear" means every state and
+//! edge passes the hazard checker.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "sbmpo/spacecraft/dynamics/model.hpp"
+#include "sbmpo/spacecraft/flight/checks.hpp"
+#include "sbmpo/spacecraft/flight/plan_view.hpp"
+#include "sbmpo/spacecraft/flight/tracking.hpp"
+#include "sbmpo/spacecraft/state.hpp"
+
+namespace sbmpo::spacecraft {
+
+//! What guidance is flying (the run CSV's `mode` column).
+enum class FlightMode : int {
+  Nominal = 0,  //!< the plan made before the flight
+  Replan = 1,   //!< a plan made in flight
+  Coast = 2,    //!< fallback: free drift
+  Avoid = 3,    //!< fallback: a collision-avoidance burn (then free drift)
+  Hold = 4,     //!< fallback: null the relative velocity and keep station
+};
+inline constexpr int kFlightModes = 5;
+
+inline const char* to_string(FlightMode m) noexcept {
+  switch (m) {
+    case FlightMode::Nominal: return "nominal";
+    case FlightMode::Replan: return "replan";
+    case FlightMode::Coast: return "coast";
+    case FlightMode::Avoid: return "avoid";
+    case FlightMode::Hold: return "hold";
+  }
+  return "unknown";
+}
+inline bool is_fallback(FlightMode m) noexcept { return static_cast<int>(m) >= static_cast<int>(FlightMode::Coast); }
+
+//! The avoidance directions, in the order they are tried (file comment).
+enum class AvoidDirection : int { AwayFromHazard = 0, RadialOut, RadialIn, NormalPlus, NormalMinus, Retreat };
+inline constexpr int kAvoidDirections = 6;
+inline constexpr int kAvoidBurns = 2;
+
+struct SupervisorOptions {
+  double certify_horizon_s = 120.0;  //!< how far ahead a plan is certified (or to its end), s
+  double abort_horizon_s = 600.0;    //!< a fallback is verified clear this long, s
+  double abort_step_s = 2.0;         //!< prediction step of the fallbacks, s
+  double avoid_burn_s[kAvoidBurns] = {10.0, 30.0};  //!< burn durations of the avoidance candidates
+  double hold_speed_mps = 0.005;     //!< hold: below this speed, braking ends and station-keeping starts
+  int max_prediction_steps = 20000;  //!< bound of one prediction; a longer one is not certified
+};
+
+struct Certificate {
+  bool ok = false;
+  double until_s = 0.0;        //!< flight time up to which the prediction was checked
+  double failed_at_s = -1.0;   //!< flight time of the first rejected predicted edge (when !ok)
+};
+
+//! The fallback chosen, and what its prediction showed.
+struct FallbackChoice {
+  FlightMode mode = FlightMode::Hold;
+  AvoidDirection direction = AvoidDirection::AwayFromHazard;  //!< Avoid
+  Eigen::Vector3d direction_T = Eigen::Vector3d::Zero();      //!< Avoid: unit, target frame
+  double burn_s = 0.0;                                        //!< Avoid
+  //! Worst hazard clearance of the verified prediction, m (+inf: the hazard checker has no
+  //! clearance; NaN for Hold, which is not predicted).
+  double predicted_clearance_m = std::numeric_limits<double>::quiet_NaN();
+  int candidates_clear = 0;                                   //!< Avoid: how many were clear
+};
+
+template <class Checker, class Hazards, class Dynamics>
+class SafetySupervisor {
+ public:
+  //! `checker` the problem's whole checker, `hazards` its hazard checker (hazards.hpp), both
+  //! referred to (keep them alive); `model_options` and `dynamics` the planner's; `controller`
+  //! the tracking law flown between replans, at `control_period_s` (<= 0: no feedback, the
+  //! plan's controls held per segment).
+  SafetySupervisor(const SpacecraftParams& craft, const ModelOptions& model_options, const Dynamics& dynamics,
+                   const Checker& checker, const Hazards& hazards, const TrackingController& controller,
+                   double control_period_s, const SupervisorOptions& options = SupervisorOptions{}) noexcept
+      : model_(craft, NoObstacles{}, model_options, dynamics), checker_(&checker), hazards_(&hazards),
+        controller_(controller), period_s_(control_period_s), options_(options) {}
+
+  //! Certify flying `plan` from the estimate `x` at flight time `t_s` (file comment).
+  Certificate certify(const PlanView& plan, double t_s, const State& x) const noexcept {
+    Certificate c;
+    c.until_s = t_s;
+    if (plan.segments <= 0) {
+      c.ok = true;
+      return c;
+    }
+    const double t_end = std::min(plan.end_s(), t_s + options_.certify_horizon_s);
+    int i = plan.segment_at(t_s);
+    State ref = plan.reference_at(model_, i, t_s);
+    State xs = x;
+    double tc = t_s;
+    constexpr double kEps = 1e-9;
+    for (int steps = 0; tc < t_end - kEps; ++steps) {
+      if (steps >= options_.max_prediction_steps) return c;
+      const double seg_end = plan.segment_end_s(i);
+      double dt = std::min(seg_end, t_end) - tc;
+      if (period_s_ > 0.0) dt = std::min(dt, period_s_);
+      if (!(dt > kEps)) {  // at a segment end: the next segment
+        if (i + 1 >= plan.segments) break;
+        ref = plan.states[i + 1];
+        ++i;
+        continue;
+      }
+      const Control& u_ff = plan.controls[i];
+      const Control u = period_s_ > 0.0 ? controller_.command(xs, ref, u_ff) : u_ff;
+      const State xn = model_.step(xs, u, dt);
+      if (!xn.allFinite() || !detail::flight::edge_ok(*checker_, xs, u, xn, dt) || !checker_->state_valid(xn)) {
+        c.failed_at_s = tc;
+        return c;
+      }
+      xs = xn;
+      tc += dt;
+      ref = tc >= seg_end - kEps ? plan.states[i + 1] : model_.step(ref, u_ff, dt);
+      if (tc >= seg_end - kEps && i + 1 < plan.segments) ++i;
+    }
+    c.ok = true;
+    c.until_s = tc;
+    return c;
+  }
+
+  //! The fallback to fly from the estimate `x` (file comment); `retreat_T` is the unit direction
+  //! "back along the approach axis" (zero: that candidate is left out).
+  FallbackChoice choose_fallback(const State& x, const Eigen::Vector3d& retreat_T) const noexcept {
+    FallbackChoice f;
+    double clear = 0.0;
+    if (predict(x, Eigen::Vector3d::Zero(), 0.0, &clear)) {
+      f.mode = FlightMode::Coast;
+      f.predicted_clearance_m = clear;
+      return f;
+    }
+    Eigen::Vector3d dirs[kAvoidDirections];
+    bool usable[kAvoidDirections];
+    candidate_directions(x, retreat_T, dirs, usable);
+    bool found = false;
+    for (int d = 0; d < kAvoidDirections; ++d) {
+      if (!usable[d]) continue;
+      for (int b = 0; b < kAvoidBurns; ++b) {
+        if (!(options_.avoid_burn_s[b] > 0.0)) continue;
+        if (!predict(x, dirs[d], options_.avoid_burn_s[b], &clear)) continue;
+        ++f.candidates_clear;
+        if (!found || clear > f.predicted_clearance_m) {
+          found = true;
+          f.mode = FlightMode::Avoid;
+          f.direction = static_cast<AvoidDirection>(d);
+          f.direction_T = dirs[d];
+          f.burn_s = options_.avoid_burn_s[b];
+          f.predicted_clearance_m = clear;
+        }
+      }
+    }
+    if (!found) {
+      f.mode = FlightMode::Hold;
+      f.predicted_clearance_m = std::numeric_limits<double>::quiet_NaN();
+    }
+    return f;
+  }
+
+  //! Whether free drift from `x` (a burn along unit `dir_T` for burn_s first, when burn_s > 0)
+  //! stays clear of the hazards for abort_horizon_s after it; `worst_clearance_m` gets the
+  //! prediction's lowest hazard clearance (+inf without one).
+  bool predict(const State& x, const Eigen::Vector3d& dir_T, double burn_s, double* worst_clearance_m) const noexcept {
+    const double total = std::max(0.0, burn_s) + options_.abort_horizon_s;
+    const double h = options_.abort_step_s > 0.0 ? options_.abort_step_s : 1.0;
+    double worst = detail::flight::clearance_of(*hazards_, x);
+    if (!hazards_->state_valid(x)) return false;
+    State xs = x;
+    double t = 0.0;
+    for (int steps = 0; t < total - 1e-9; ++steps) {
+      if (steps >= options_.max_prediction_steps) return false;
+      const bool burning = t < burn_s - 1e-9;
+      const double dt = burning ? std::min(h, burn_s - t) : std::min(h, total - t);
+      const Control u = burning ? burn_command(xs, dir_T) : Control::Zero();
+      const State xn = model_.step(xs, u, dt);
+      if (!xn.allFinite() || !detail::flight::edge_ok(*hazards_, xs, u, xn, dt) || !hazards_->state_valid(xn))
+        return false;
+      worst = std::fmin(worst, detail::flight::clearance_of(*hazards_, xn));
+      xs = xn;
+      t += dt;
+    }
+    if (worst_clearance_m != nullptr) *worst_clearance_m = worst;
+    return true;
+  }
+
+  //! The body thrust (no torque) giving the largest acceleration the thrust box allows along
+  //! the unit target-frame direction `dir_T` at the attitude of `x`.
+  Control burn_command(const State& x, const Eigen::Vector3d& dir_T) const noexcept {
+    const Eigen::Vector3d d_B = rotate(quat_conjugate(Quat(x.segment<4>(kQuat))), dir_T);
+    double s = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k)
+      if (std::fabs(d_B[k]) > 1e-12) s = std::fmin(s, model_.params().max_thrust_N[k] / std::fabs(d_B[k]));
+    Control u = Control::Zero();
+    if (std::isfinite(s)) u.segment<3>(kThrust) = s * d_B;
+    return clip_to_limits(u, model_.params());
+  }
+
+  //! The hold law at the estimate `x` (file comment). `hold_point_m` is the station (set by the
+  //! caller once braking ends, i.e. once |v| < hold_speed_mps); `station` false while braking.
+  Control hold_command(const State& x, bool station, const Eigen::Vector3d& hold_point_m) const noexcept {
+    const Eigen::Vector3d r = x.segment<3>(kPos), v = x.segment<3>(kVel);
+    const Quat q = x.segment<4>(kQuat);
+    const Eigen::Vector3d w = x.segment<3>(kOmega);
+    if (!station) {
+      const double speed = v.norm();
+      if (!(speed > 0.0)) return controller_.accelerate(q, w, Eigen::Vector3d::Zero());
+      Control u = burn_command(x, -v / speed);
+      const Control damp = controller_.accelerate(q, w, Eigen::Vector3d::Zero());
+      u.segment<3>(kTorque) = damp.segment<3>(kTorque);
+      return u;
+    }
+    const TrackingGains& g = controller_.gains();
+    const Eigen::Vector3d a = -g.kp_per_s2 * (r - hold_point_m) - g.kd_per_s * v -
+                              model_.dynamics().natural_acceleration_mps2(r, v);
+    return controller_.accelerate(q, w, a);
+  }
+
+  const SupervisorOptions& options() const noexcept { return options_; }
+  const SpacecraftModel<NoObstacles, Dynamics>& model() const noexcept { return model_; }
+  const TrackingController& controller() const noexcept { return controller_; }
+  double control_period_s() const noexcept { return period_s_; }
+
+ private:
+  //! The candidate directions (file comment) at x; usable[d] false when d has no direction.
+  void candidate_directions(const State& x, const Eigen::Vector3d& retreat_T, Eigen::Vector3d* dirs,
+                            bool* usable) const noexcept {
+    for (int d = 0; d < kAvoidDirections; ++d) usable[d] = true;
+    // Away from the nearest hazard: the clearance's gradient by central differences (5 cm).
+    Eigen::Vector3d grad = Eigen::Vector3d::Zero();
+    constexpr double kDelta = 0.05;
+    for (int k = 0; k < 3; ++k) {
+      State a = x, b = x;
+      a[kPos + k] += kDelta;
+      b[kPos + k] -= kDelta;
+      grad[k] = (detail::flight::clearance_of(*hazards_, a) - detail::flight::clearance_of(*hazards_, b)) / (2.0 * kDelta);
+    }
+    const double gn = grad.norm();
+    usable[0] = std::isfinite(gn) && gn > 1e-9;
+    dirs[0] = usable[0] ? Eigen::Vector3d(grad / gn) : Eigen::Vector3d::Zero();
+    dirs[1] = Eigen::Vector3d::UnitX();
+    dirs[2] = -Eigen::Vector3d::UnitX();
+    dirs[3] = Eigen::Vector3d::UnitZ();
+    dirs[4] = -Eigen::Vector3d::UnitZ();
+    const double rn = retreat_T.norm();
+    usable[5] = std::isfinite(rn) && rn > 1e-9;
+    dirs[5] = usable[5] ? Eigen::Vector3d(retreat_T / rn) : Eigen::Vector3d::Zero();
+  }
+
+  SpacecraftModel<NoObstacles, Dynamics> model_;
+  const Checker* checker_;
+  const Hazards* hazards_;
+  TrackingController controller_;
+  double period_s_ = 1.0;
+  SupervisorOptions options_;
+};
+
+}  // namespace sbmpo::spacecraft
