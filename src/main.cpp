@@ -765,6 +765,7 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   replan_problem.goal.tolerance.velocity_mps *= cl.replan_goal_scale;
   replan_problem.goal.tolerance.attitude_rad *= cl.replan_goal_scale;
   replan_problem.goal.tolerance.angular_velocity_radps *= cl.replan_goal_scale;
+  replan_problem.spacecraft.max_thrust_N *= 1.0 - cl.thrust_reserve;  // authority left to the tracking law
 
   sc::ClosedLoopOptions opt;
   opt.dispersions = to_library(cl.dispersions);
@@ -772,6 +773,8 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   opt.replan_every_s = cl.replan_every_s;
   opt.replan_budget_s = cl.replan_budget_s;
   opt.initial_budget_s = problem.planner.time_budget_s;  // the plan before the flight: the scenario's budget
+  opt.control_rate_hz = cl.control_rate_hz;
+  opt.supervisor.abort_horizon_s = cl.abort_horizon_s;
 
   std::vector<int> mine;
   if (a.run_index) mine.push_back(*a.run_index);
@@ -883,6 +886,9 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   j["replan_budget_s"] = cl.replan_budget_s;
   j["replan_goal_scale"] = cl.replan_goal_scale;
   j["replan_improve_iterations"] = cl.replan_improve_iterations;
+  j["control_rate_hz"] = cl.control_rate_hz;
+  j["thrust_reserve"] = cl.thrust_reserve;
+  j["abort_horizon_s"] = cl.abort_horizon_s;
   const auto& d = cl.dispersions;
   j["dispersions"] = {{"start_position_m", d.start_position_m},
                       {"start_velocity_mps", d.start_velocity_mps},

@@ -146,10 +146,10 @@ TEST(FlightModels, AnotherNavigationModelShiftsNoOtherDraw) {
   sc::DispersedActuator act = opt.dispersions.actuator();
   sc::WhiteNoiseNavigation nav = opt.dispersions.navigation_model();
   const sc::RunOutcome a =
-      sc::simulate_run(rp, nominal, sc::paper_start_state(), sc::paper_goal(), sc::NoObstacles{}, opt, seed, 2, plant, act, nav);
+      sc::simulate_run(rp, nominal, sc::paper_start_state(), sc::SpacecraftParams{}, sc::paper_goal(), sc::NoObstacles{}, opt, seed, 2, plant, act, nav);
   DoubleDrawNavigation nav2;
   const sc::RunOutcome b =
-      sc::simulate_run(rp, nominal, sc::paper_start_state(), sc::paper_goal(), sc::NoObstacles{}, opt, seed, 2, plant, act, nav2);
+      sc::simulate_run(rp, nominal, sc::paper_start_state(), sc::SpacecraftParams{}, sc::paper_goal(), sc::NoObstacles{}, opt, seed, 2, plant, act, nav2);
   EXPECT_EQ(a.draws.start, b.draws.start);
   EXPECT_EQ(a.draws.thrust_scale, b.draws.thrust_scale);
   EXPECT_EQ(a.states.front(), b.states.front());

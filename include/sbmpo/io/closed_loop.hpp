@@ -24,6 +24,15 @@ struct ClosedLoopSettings {
   //! Improving expansions of each in-flight replan after its first incumbent (the warm start),
   //! in place of planner.improve_iterations: a replan has a latency budget, the first plan not.
   int replan_improve_iterations = 400;
+  //! Tracking control between replans (spacecraft/flight/tracking.hpp), Hz; 0: the plan's
+  //! controls as they are over each segment.
+  double control_rate_hz = 1.0;
+  //! Fraction of the thrust box the in-flight replans leave to the tracking feedback: they plan
+  //! with (1 - thrust_reserve) times the chaser's max_thrust_N (the nominal plan with all of it).
+  double thrust_reserve = 0.1;
+  //! A fallback (coast, avoidance burn) is verified clear of the obstacles and keep-out zones
+  //! for this long, s (spacecraft/flight/supervisor.hpp).
+  double abort_horizon_s = 600.0;
   struct Dispersions {
     double start_position_m = 0.0;               //!< target frame
     double start_velocity_mps = 0.0;             //!< target frame
@@ -45,6 +54,9 @@ struct ClosedLoopSettings {
     if (!(replan_budget_s > 0.0) || !(replan_budget_s <= 1e3)) return "replan_budget_s";
     if (!(replan_goal_scale > 0.0) || !(replan_goal_scale <= 1.0)) return "replan_goal_scale";
     if (replan_improve_iterations < 0) return "replan_improve_iterations";
+    if (!(control_rate_hz >= 0.0) || !(control_rate_hz <= 100.0)) return "control_rate_hz";
+    if (!(thrust_reserve >= 0.0) || !(thrust_reserve <= 0.5)) return "thrust_reserve";
+    if (!(abort_horizon_s > 0.0) || !(abort_horizon_s <= 1e5)) return "abort_horizon_s";
     const Dispersions& d = dispersions;
     struct Item {
       double v, max;
@@ -74,6 +86,9 @@ struct ClosedLoopSettings {
     if (key == "replan_every_s") return 1e5;
     if (key == "replan_budget_s") return 1e3;
     if (key == "replan_goal_scale") return 1.0;
+    if (key == "control_rate_hz") return 100.0;
+    if (key == "thrust_reserve") return 0.5;
+    if (key == "abort_horizon_s") return 1e5;
     if (key.find("position_m") != std::string::npos) return 1e7;
     if (key.find("velocity_mps") != std::string::npos) return 1e3;
     if (key.find("angular_velocity_deg_s") != std::string::npos) return 360.0;

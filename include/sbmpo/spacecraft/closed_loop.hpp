@@ -113,7 +113,7 @@ struct ClosedLoopOptions {
   bool cold_probe = false;
   //! Tracking control between replans (flight/tracking.hpp), Hz; 0: the plan's controls held
   //! as they are over each segment (no feedback).
-  double control_rate_hz = 0.0;
+  double control_rate_hz = 1.0;
   bool supervise = true;           //!< certify every cycle and fall back (flight/guidance.hpp)
   double retry_every_s = 10.0;     //!< replan attempts while a fallback is flown, s
   SupervisorOptions supervisor{};  //!< certification horizon, abort horizon, fallback candidates
@@ -147,16 +147,17 @@ struct has_actuator_draws<A, std::void_t<decltype(ActuatorDraws(std::declval<con
 }  // namespace detail::closed_loop
 
 //! One run with the given truth models (plant.hpp, actuator.hpp, navigation.hpp). `replanner`
-//! wraps a configured RendezvousPlanner (its goal is the problem's; its craft is the chaser's),
-//! `nominal` the plan from the undispersed start `nominal_start` (flown open loop, and the first
-//! warm start closed loop), `goal` the success region, `truth_checker` the success checker. The
+//! wraps a configured RendezvousPlanner (its goal is the problem's; its craft the chaser, or the
+//! chaser with a thrust reserve kept for the feedback), `nominal` the plan from the undispersed
+//! start `nominal_start` (flown open loop, and the first warm start closed loop), `vehicle` the
+//! real chaser (guidance's gains and limits; the delta-v's mass), `goal` the success region, `truth_checker` the success checker. The
 //! models are reset here from the run seed: the start dispersion from the run seed itself, the
 //! actuator and the navigation from their own streams (random.hpp). `replanner` is reused
 //! across runs (it holds no state between them).
 template <class Checker, class Dynamics, class TruthChecker, class Plant, class Actuator, class Navigation>
 RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
                         const typename Replanner<Checker, Dynamics>::ResultType& nominal, const State& nominal_start,
-                        const GoalRegion& goal, const TruthChecker& truth_checker, const ClosedLoopOptions& opt,
+                        const SpacecraftParams& vehicle, const GoalRegion& goal, const TruthChecker& truth_checker, const ClosedLoopOptions& opt,
                         std::uint64_t seed, int index, Plant& plant, Actuator& actuator, Navigation& navigation) {
   static_assert(check_plant<Plant>::value, "Plant interface (flight/plant.hpp): reset, advance, state, time_s");
   static_assert(check_actuator<Actuator>::value, "Actuator interface (flight/actuator.hpp): reset, apply");
@@ -178,10 +179,10 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
     out.draws.thrust_misalignment = a.thrust_misalignment;
     out.draws.torque_scale = a.torque_scale;
   }
-  const double mass_kg = replanner.planner().craft().mass_kg;
+  const double mass_kg = vehicle.mass_kg;
   if (replanner.planner().model() == nullptr) return out;  // an unconfigured planner: nothing to fly
 
-  Guidance<Checker, Dynamics> guidance(replanner, opt.guidance());
+  Guidance<Checker, Dynamics> guidance(replanner, opt.guidance(), vehicle);
   guidance.start(nominal, 0.0);
   const double t_cap = opt.max_time_factor * std::max(replanner.end_time_s(), 1.0);
 
@@ -282,7 +283,8 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
 
 //! One run with the default truth models: the scenario's own dynamics (ModelPlant with
 //! opt.refinement), the dispersed actuators and white-noise navigation of opt.dispersions.
-//! `dynamics` and `model_options` are the planner's own (the truth is its model, finer).
+//! `craft` is the real chaser; `dynamics` and `model_options` are the planner's own (the truth is
+//! its model, finer).
 template <class Checker, class Dynamics, class TruthChecker>
 RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
                         const typename Replanner<Checker, Dynamics>::ResultType& nominal, const State& nominal_start,
@@ -292,7 +294,7 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
   ModelPlant<Dynamics> plant(craft, model_options, dynamics, opt.refinement);
   DispersedActuator actuator = opt.dispersions.actuator();
   WhiteNoiseNavigation navigation = opt.dispersions.navigation_model();
-  return simulate_run(replanner, nominal, nominal_start, goal, truth_checker, opt, seed, index, plant, actuator,
+  return simulate_run(replanner, nominal, nominal_start, craft, goal, truth_checker, opt, seed, index, plant, actuator,
                       navigation);
 }
 

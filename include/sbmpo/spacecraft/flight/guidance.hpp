@@ -86,13 +86,19 @@ class Guidance {
   using Hazards = decltype(hazards_of(std::declval<const Checker&>()));
   using Supervisor = SafetySupervisor<Checker, Hazards, Dynamics>;
 
-  //! `replanner`'s facade must be configured (its model gives the craft, the dynamics and the
-  //! whole checker, which must stay in place while this object lives). No allocation.
-  Guidance(ReplannerT& replanner, const GuidanceOptions& options) noexcept
+  //! `replanner`'s facade must be configured (its model gives the dynamics and the whole
+  //! checker, which must stay in place while this object lives). `vehicle` is the real chaser:
+  //! its mass, inertia and limits set the tracking gains and the clipping, and the fallbacks'
+  //! burns; a planner configured with less thrust than the vehicle has (a reserve) leaves the
+  //! feedback that much authority about its plans. No allocation.
+  Guidance(ReplannerT& replanner, const GuidanceOptions& options, const SpacecraftParams& vehicle) noexcept
       : rp_(&replanner), opt_(options), hazards_(hazards_of(model().checker())),
-        supervisor_(model().params(), model().options(), model().dynamics(), model().checker(), hazards_,
-                    TrackingController(model().params(), tracking_gains(model().params(), period_s(), options.tracking)),
-                    period_s(), options.supervisor) {}
+        supervisor_(vehicle, model().options(), model().dynamics(), model().checker(), hazards_,
+                    TrackingController(vehicle, tracking_gains(vehicle, period_s(), options.tracking)), period_s(),
+                    options.supervisor) {}
+  //! The vehicle is the planner's own chaser.
+  Guidance(ReplannerT& replanner, const GuidanceOptions& options) noexcept
+      : Guidance(replanner, options, replanner.planner().craft()) {}
   Guidance(const Guidance&) = delete;
   Guidance& operator=(const Guidance&) = delete;
 
