@@ -6,11 +6,13 @@
 CAMPAIGN.json is what sbmpo-plan hands over: {"scene": (as for plot_trajectory.py), "summary":
 (NAME.closed_loop.json), "runs": [{"run", "success", "delta_v_mps", "final_position_m",
 "final_velocity_mps", "final_attitude_deg", "final_angular_velocity_deg_s", "path": [[x, y, z],
-...]}], "nominal_path": [[x, y, z], ...]}. Positions in m, target frame.
+...], "fallbacks": [{"t_s", "mode", "position": [x, y, z]}, ...]}], "nominal_path": [[x, y, z],
+...]}. Positions in m, target frame.
 
 Panels: the fan of executed true trajectories with the obstacles (successes grey, failures red,
-the nominal plan black); final position and velocity errors against the tolerance box; final
-attitude and rate errors against theirs; the delta-v histogram with the nominal plan's delta-v.
+the nominal plan black, where guidance fell back marked by kind: coast, avoid, hold); final
+position and velocity errors against the tolerance box; final attitude and rate errors against
+theirs; the delta-v histogram with the nominal plan's delta-v.
 """
 import argparse
 import json
@@ -52,6 +54,14 @@ def main():
         xs, ys, zs = zip(*p)
         ax.plot(xs, ys, zs, color="0.55" if r["success"] else "red", lw=0.6, alpha=0.6)
         pts.extend(p)
+    # Where guidance fell back (sbmpo-plan's "fallbacks" per run: coast, avoid, hold).
+    marks = {"coast": ("tab:green", "o"), "avoid": ("tab:orange", "^"), "hold": ("magenta", "s")}
+    for kind, (color, marker) in marks.items():
+        at = [f["position"] for r in runs for f in r.get("fallbacks", []) if f.get("mode") == kind]
+        if at:
+            xs, ys, zs = zip(*at)
+            ax.scatter(xs, ys, zs, color=color, marker=marker, s=18, depthshade=False,
+                       label="%s fallback (%d)" % (kind, len(at)))
     nom = data.get("nominal_path") or []
     if nom:
         xs, ys, zs = zip(*nom)
@@ -64,6 +74,7 @@ def main():
     ax.set_zlabel("z [m]")
     ax.set_title("executed true trajectories (%d runs, %d failed)"
                  % (len(runs), sum(1 for r in runs if not r["success"])))
+    ax.legend(loc="upper left", fontsize=7)
 
     def scatter(axp, kx, ky, tx, ty, lx, ly):
         ok = [r for r in runs if r["success"]]

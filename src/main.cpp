@@ -630,10 +630,14 @@ sc::Dispersions to_library(const io::ClosedLoopSettings::Dispersions& d) {
   return o;
 }
 
-const char* const kRunHeaderExtra = ",cmd_ux,cmd_uy,cmd_uz,cmd_taux,cmd_tauy,cmd_tauz";
+const char* const kRunHeaderExtra =
+    ",cmd_ux,cmd_uy,cmd_uz,cmd_taux,cmd_tauy,cmd_tauz,mode,est_x,est_y,est_z,est_vx,est_vy,est_vz,est_qw,est_qx,est_qy,"
+    "est_qz,est_wx,est_wy,est_wz";
 
 //! The executed truth of one run: the plan CSV's columns with the APPLIED controls in
-//! ux..tauz (what the truth was integrated with), then the commanded ones.
+//! ux..tauz (what the truth was integrated with), then the commanded ones, the guidance mode
+//! the row was flown in (nominal, replan, coast, avoid, hold) and the navigation estimate
+//! guidance flew it from.
 std::string run_csv_text(const sc::RunOutcome& r) {
   std::string text = std::string(io::kTrajectoryHeader) + kRunHeaderExtra + "\n";
   for (std::size_t i = 0; i < r.states.size(); ++i) {
@@ -641,6 +645,8 @@ std::string run_csv_text(const sc::RunOutcome& r) {
     for (int k = 0; k < 13; ++k) text += ',' + io::g17(r.states[i][k]);
     for (int k = 0; k < 6; ++k) text += ',' + io::g17(r.applied[i][k]);
     for (int k = 0; k < 6; ++k) text += ',' + io::g17(r.commanded[i][k]);
+    text += std::string(",") + (i < r.modes.size() ? sc::to_string(r.modes[i]) : "");
+    for (int k = 0; k < 13; ++k) text += ',' + (i < r.estimates.size() ? io::g17(r.estimates[i][k]) : std::string());
     text += '\n';
   }
   return text;
@@ -650,7 +656,9 @@ const char* const kRunsHeader =
     "run,seed,success,in_goal,collision_free,duration_s,delta_v_mps,final_position_error_m,"
     "final_velocity_error_mps,final_attitude_error_deg,final_angular_velocity_error_deg_s,replans,"
     "replans_unsolved,replan_latency_median_s,replan_latency_max_s,initial_plan_latency_s,min_clearance_m,"
-    "thrust_scale_x,thrust_scale_y,thrust_scale_z,misalignment_deg,torque_scale_x,torque_scale_y,torque_scale_z\n";
+    "thrust_scale_x,thrust_scale_y,thrust_scale_z,misalignment_deg,torque_scale_x,torque_scale_y,torque_scale_z,"
+    "fallbacks_coast,fallbacks_avoid,fallbacks_hold,fallback_time_s,fallback_min_clearance_m,certification_failures,"
+    "replans_uncertified\n";
 
 std::string runs_csv_row(const sc::RunOutcome& r) {
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
@@ -667,6 +675,10 @@ std::string runs_csv_row(const sc::RunOutcome& r) {
   for (int k = 0; k < 3; ++k) row += ',' + g(r.draws.thrust_scale[k]);
   row += ',' + g(mis);
   for (int k = 0; k < 3; ++k) row += ',' + g(r.draws.torque_scale[k]);
+  for (const sc::FlightMode m : {sc::FlightMode::Coast, sc::FlightMode::Avoid, sc::FlightMode::Hold})
+    row += ',' + std::to_string(r.fallbacks[static_cast<int>(m)]);
+  row += ',' + g(r.fallback_time_s) + ',' + g(r.fallback_min_clearance_m) + ',' + std::to_string(r.certification_failures) +
+         ',' + std::to_string(r.replans_uncertified);
   return row + '\n';
 }
 
@@ -702,6 +714,9 @@ int run_closed_loop(const ClosedLoopArgs& a) {
     return kExitInvalid;
   }
   if (a.seed) s.problem.planner.seed = *a.seed;
+  // A work-budget campaign (the default) is a function of its seeds: the nominal plan too is made
+  // without the clock (bounded by planner.max_iterations).
+  if (cl.replan_budget_expansions > 0) s.problem.planner.time_budget_s = 0.0;
 
   // Outputs, checked before anything is planned.
   if (const std::string e = ensure_dir(a.out_dir); !e.empty()) {
@@ -757,9 +772,12 @@ int run_closed_loop(const ClosedLoopArgs& a) {
     say(io::ScenarioError::format(s.file, e.field, e.message));
     return kExitInvalid;
   }
-  // The replanning planners: the problem's settings, the replan budget as their budget.
+  // The replanning planners: the problem's settings, the replan budget as their budget: work
+  // (expansions, no clock: deterministic) or, with replan_budget_expansions 0, the wall clock.
+  const bool work_budget = cl.replan_budget_expansions > 0;
   sc::Problem replan_problem = problem;
-  replan_problem.planner.time_budget_s = cl.replan_budget_s;
+  replan_problem.planner.time_budget_s = work_budget ? 0.0 : cl.replan_budget_s;
+  if (work_budget) replan_problem.planner.max_iterations = cl.replan_budget_expansions;
   replan_problem.planner.improve_iterations = cl.replan_improve_iterations;
   replan_problem.goal.tolerance.position_m *= cl.replan_goal_scale;
   replan_problem.goal.tolerance.velocity_mps *= cl.replan_goal_scale;
@@ -771,8 +789,8 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   opt.dispersions = to_library(cl.dispersions);
   opt.replan = !a.open_loop;
   opt.replan_every_s = cl.replan_every_s;
-  opt.replan_budget_s = cl.replan_budget_s;
-  opt.initial_budget_s = problem.planner.time_budget_s;  // the plan before the flight: the scenario's budget
+  opt.replan_budget_s = work_budget ? 0.0 : cl.replan_budget_s;
+  opt.initial_budget_s = work_budget ? 0.0 : problem.planner.time_budget_s;  // the plan before the flight
   opt.control_rate_hz = cl.control_rate_hz;
   opt.supervisor.abort_horizon_s = cl.abort_horizon_s;
 
@@ -834,6 +852,10 @@ int run_closed_loop(const ClosedLoopArgs& a) {
         r.applied.shrink_to_fit();
         r.commanded.clear();
         r.commanded.shrink_to_fit();
+        r.estimates.clear();
+        r.estimates.shrink_to_fit();
+        r.modes.clear();
+        r.modes.shrink_to_fit();
         if (r.success) succeeded.fetch_add(1);
         out.outcome = std::move(r);
         const int d = done.fetch_add(1) + 1;
@@ -884,6 +906,8 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   if (a.shard_n > 1) j["shard"] = std::to_string(a.shard_k) + "/" + std::to_string(a.shard_n);
   j["replan_every_s"] = cl.replan_every_s;
   j["replan_budget_s"] = cl.replan_budget_s;
+  j["replan_budget_expansions"] = cl.replan_budget_expansions;
+  j["replan_budget"] = work_budget ? "expansions" : "wall_clock";  // which one the replans used
   j["replan_goal_scale"] = cl.replan_goal_scale;
   j["replan_improve_iterations"] = cl.replan_improve_iterations;
   j["control_rate_hz"] = cl.control_rate_hz;
@@ -928,11 +952,20 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   j["replans_unsolved"] = sum.replans_unsolved;
   j["replans_warm_incumbent"] = sum.replans_warm;
   j["replan_latency_s"] = spread_json(sum.replan_latency_s, 1.0, true);
+  j["replan_expansions"] = spread_json(sum.replan_expansions, 1.0, true);
   if (!a.open_loop) {
     j["initial_plan_latency_s"] = spread_json(sum.initial_plan_latency_s, 1.0, true);
     j["initial_plans_unsolved"] = sum.initial_plans_unsolved;
   }
   j["duration_s"] = spread_json(sum.duration_s, 1.0, false);
+  j["fallbacks"] = {{"coast", sum.fallbacks[static_cast<int>(sc::FlightMode::Coast)]},
+                    {"avoid", sum.fallbacks[static_cast<int>(sc::FlightMode::Avoid)]},
+                    {"hold", sum.fallbacks[static_cast<int>(sc::FlightMode::Hold)]}};
+  j["runs_with_fallback"] = sum.runs_with_fallback;
+  if (std::isfinite(sum.worst_fallback_clearance_m)) j["worst_fallback_clearance_m"] = sum.worst_fallback_clearance_m;
+  else j["worst_fallback_clearance_m"] = nullptr;
+  j["certification_failures"] = sum.certification_failures;
+  j["replans_uncertified"] = sum.replans_uncertified;
   if (std::isfinite(sum.worst_clearance_m)) j["worst_obstacle_clearance_m"] = sum.worst_clearance_m;
   else j["worst_obstacle_clearance_m"] = nullptr;
   j["wall_time_s"] = wall_s;
@@ -952,7 +985,11 @@ int run_closed_loop(const ClosedLoopArgs& a) {
     io::Json p = io::Json::array();
     for (const Eigen::Vector3d& v : k.positions) p.push_back({v[0], v[1], v[2]});
     const sc::RunOutcome& r = k.outcome;
+    io::Json fb = io::Json::array();  // where fallbacks were entered, for the plot
+    for (const sc::FallbackEvent& e : r.fallback_events)
+      fb.push_back({{"t_s", e.time_s}, {"mode", sc::to_string(e.mode)}, {"position", {e.position_m[0], e.position_m[1], e.position_m[2]}}});
     runs_j.push_back({{"run", r.index},
+                      {"fallbacks", fb},
                       {"success", r.success},
                       {"delta_v_mps", r.delta_v_mps},
                       {"final_position_m", r.final_errors.position_m},
@@ -981,7 +1018,10 @@ int run_closed_loop(const ClosedLoopArgs& a) {
      << csv_num(sum.delta_v_mps.p50) << " m/s, p95 " << csv_num(sum.delta_v_mps.p95) << " m/s (nominal "
      << csv_num(nominal_dv) << "); in-flight replan latency median " << csv_num(sum.replan_latency_s.p50 * 1e3) << " ms, p99 "
      << csv_num(sum.replan_latency_s.p99 * 1e3) << " ms, max " << csv_num(sum.replan_latency_s.max * 1e3)
-     << " ms; " << csv_num(wall_s) << " s on " << n_threads << " thread(s); outputs in " << io::terminal_safe(a.out_dir);
+     << " ms; fallbacks " << sum.fallbacks[static_cast<int>(sc::FlightMode::Coast)] << " coast, "
+     << sum.fallbacks[static_cast<int>(sc::FlightMode::Avoid)] << " avoid, "
+     << sum.fallbacks[static_cast<int>(sc::FlightMode::Hold)] << " hold in " << sum.runs_with_fallback << " run(s); "
+     << csv_num(wall_s) << " s on " << n_threads << " thread(s); outputs in " << io::terminal_safe(a.out_dir);
   std::cout << os.str() << std::endl;
   return sum.successes == sum.runs ? kExitSolved : kExitNoSolution;
 }

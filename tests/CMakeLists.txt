@@ -70,6 +70,9 @@ endif()
 if(SBMPO_BUILD_CLI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)
 endif()
+if(SBMPO_BUILD_CLI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/flight/cli/CMakeLists.txt)
+  add_subdirectory(flight/cli)
+endif()
 
 # The independent trajectory verifier (scripts/verify, Python, stdlib unittest + numpy/PyYAML).
 if(NOT SBMPO_SANITIZE)  # Python: nothing to sanitize

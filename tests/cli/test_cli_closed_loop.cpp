@@ -88,7 +88,8 @@ TEST(CliClosedLoop, WritesTheCampaignOutputs) {
     ASSERT_TRUE(exists(f)) << f;
     const auto rows = lines(slurp(f));
     EXPECT_EQ(rows[0], "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,ux,uy,uz,taux,tauy,tauz,"
-                       "cmd_ux,cmd_uy,cmd_uz,cmd_taux,cmd_tauy,cmd_tauz");
+                       "cmd_ux,cmd_uy,cmd_uz,cmd_taux,cmd_tauy,cmd_tauz,mode,est_x,est_y,est_z,est_vx,est_vy,est_vz,"
+                       "est_qw,est_qx,est_qy,est_qz,est_wx,est_wy,est_wz");
     EXPECT_GT(rows.size(), 100u);
   }
   EXPECT_TRUE(exists(d.file("out/cl-test.closed_loop.png")));

@@ -16,7 +16,12 @@ struct ClosedLoopSettings {
   int runs = 100;                 //!< Monte Carlo runs
   std::uint64_t seed = 1;         //!< seed of the dispersions
   double replan_every_s = 60.0;   //!< replanning period along the flown trajectory, s
-  double replan_budget_s = 0.05;  //!< wall-clock budget of one replan, s (the latency bound)
+  double replan_budget_s = 0.05;  //!< wall-clock budget of one replan, s (when replan_budget_expansions is 0)
+  //! Work budget of one in-flight replan: at most this many expansions, no clock (the plan is
+  //! then a function of the seed, and a campaign bit-identical for any --jobs, load or shard).
+  //! 0: the wall-clock replan_budget_s instead (the flight setting; results then depend on the
+  //! machine's speed and load).
+  int replan_budget_expansions = 3000;
   //! The replans aim at the goal tolerances times this (0, 1]: a guidance margin, so that the
   //! open-loop stretch after the last replan ends inside the full tolerance. Success is judged
   //! on the full tolerance.
@@ -52,6 +57,7 @@ struct ClosedLoopSettings {
     if (runs < 1 || runs > 1000000) return "runs";
     if (!(replan_every_s > 0.0) || !(replan_every_s <= 1e5)) return "replan_every_s";
     if (!(replan_budget_s > 0.0) || !(replan_budget_s <= 1e3)) return "replan_budget_s";
+    if (replan_budget_expansions < 0 || replan_budget_expansions > 100000000) return "replan_budget_expansions";
     if (!(replan_goal_scale > 0.0) || !(replan_goal_scale <= 1.0)) return "replan_goal_scale";
     if (replan_improve_iterations < 0) return "replan_improve_iterations";
     if (!(control_rate_hz >= 0.0) || !(control_rate_hz <= 100.0)) return "control_rate_hz";
@@ -86,6 +92,7 @@ struct ClosedLoopSettings {
     if (key == "replan_every_s") return 1e5;
     if (key == "replan_budget_s") return 1e3;
     if (key == "replan_goal_scale") return 1.0;
+    if (key == "replan_budget_expansions") return 1e8;
     if (key == "control_rate_hz") return 100.0;
     if (key == "thrust_reserve") return 0.5;
     if (key == "abort_horizon_s") return 1e5;

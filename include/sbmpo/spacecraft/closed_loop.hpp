@@ -221,6 +221,7 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
       } else {
         ++out.replans;
         out.replan_latency_s.push_back(r.latency_s);
+        out.replan_expansions.push_back(static_cast<double>(r.expansions));
         if (!r.solved) ++out.replans_unsolved;
         if (r.solved && !r.certified) ++out.replans_uncertified;
         if (r.warm) ++out.replans_warm;

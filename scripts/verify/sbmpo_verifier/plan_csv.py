@@ -18,8 +18,12 @@ from .errors import InputError
 HEADER = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,ux,uy,uz,taux,tauy,tauz"
 COLUMNS = HEADER.split(",")
 # An executed closed-loop run (sbmpo-plan --closed-loop, NAME/run-NNN.csv): the plan's columns
-# with the APPLIED controls in ux..tauz, then the commanded ones, which are read and dropped.
+# with the APPLIED controls in ux..tauz, then the commanded ones, which are read and dropped;
+# runs that record guidance also carry the mode each row was flown in and the navigation
+# estimate (EXECUTED_GUIDANCE, read and dropped too: the verifier replays the truth only).
 EXECUTED_EXTRA = ",cmd_ux,cmd_uy,cmd_uz,cmd_taux,cmd_tauy,cmd_tauz"
+EXECUTED_GUIDANCE = (",mode,est_x,est_y,est_z,est_vx,est_vy,est_vz,est_qw,est_qx,est_qy,est_qz,"
+                     "est_wx,est_wy,est_wz")
 QUATERNION_TOL = 1e-6
 MAX_MAGNITUDE = 1e12            # m, m/s, s, N...: anything larger is not a plan
 
@@ -60,6 +64,8 @@ def _read_file(path):
     extra = 0
     if lines[0] == HEADER + EXECUTED_EXTRA:
         extra = EXECUTED_EXTRA.count(",")
+    elif lines[0] == HEADER + EXECUTED_EXTRA + EXECUTED_GUIDANCE:
+        extra = (EXECUTED_EXTRA + EXECUTED_GUIDANCE).count(",")
     elif lines[0] != HEADER:
         raise InputError("%s: line 1: wrong header %r (expected %s)"
                          % (path, _short(lines[0]), HEADER))

@@ -47,6 +47,26 @@ class ExecutedRun(unittest.TestCase):
         # Without the option the start check holds it against the scenario's start.
         self.assertFalse(verify(scen, run)["verified"])
 
+    def test_reads_the_guidance_columns(self):
+        # A run that records guidance: the mode (a word) and the 13 estimate columns follow.
+        scen = self.scenario()
+        rows = h.coast_rows((-10.5, 0.0, 0.0), (0.01, 0.0, 0.0), 1000.0)
+        run = os.path.join(self.tmp, "run-002.csv")
+        with open(run, "w") as f:
+            f.write(plan_csv.HEADER + plan_csv.EXECUTED_EXTRA + plan_csv.EXECUTED_GUIDANCE + "\n")
+            for r in rows:
+                f.write(",".join(repr(float(x)) for x in r) + ",9,9,9,9,9,9,coast" + ",0.5" * 13 + "\n")
+        self.assertEqual(plan_csv.read_plan(run).shape, (11, 20))
+        self.assertTrue(verify(scen, run, executed_run=True)["verified"])
+        # One field short is still a structural error.
+        with open(run, encoding="utf-8") as f:
+            lines = f.read().split("\n")
+        lines[3] = lines[3].rsplit(",", 1)[0]
+        with open(run, "w") as f:
+            f.write("\n".join(lines))
+        with self.assertRaises(Exception):
+            plan_csv.read_plan(run)
+
     def test_contact_fails_and_the_margin_alone_does_not(self):
         obstacle = {"sphere": {"center": [-5.0, 1.2, 0.0], "radius": 0.5}}
         scen = self.scenario(obstacles=[obstacle], planner={"clearance_m": 0.5})

@@ -46,6 +46,7 @@ struct RunOutcome {
   int replans_unsolved = 0;      //!< of those, how many kept the old plan
   int replans_warm = 0;          //!< of those, how many had the warm start as first incumbent
   std::vector<double> replan_latency_s;  //!< planning_time_s of each in-flight replan
+  std::vector<double> replan_expansions; //!< expansions (the planner's iterations) of each in-flight replan
   std::vector<double> cold_latency_s;    //!< cold_probe: planning_time_s of the cold plans
   int cold_unsolved = 0;                 //!< cold_probe: cold plans that found nothing
   bool initial_plan_solved = false;      //!< the t = 0 plan from the estimated start (closed loop)

@@ -1,0 +1,15 @@
+# Closed-loop campaign tests that run the sbmpo-plan binary (its path is SBMPO_PLAN_EXE).
+if(NOT TARGET sbmpo-plan)
+  return()
+endif()
+file(GLOB SBMPO_FLIGHT_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${SBMPO_FLIGHT_CLI_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE sbmpo::io GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE SBMPO_PLAN_EXE="$<TARGET_FILE:sbmpo-plan>"
+                             SBMPO_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
+  add_dependencies(${name} sbmpo-plan)
+  sbmpo_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
+endforeach()
