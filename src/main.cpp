@@ -772,6 +772,15 @@ int run_closed_loop(const ClosedLoopArgs& a) {
     say(io::ScenarioError::format(s.file, e.field, e.message));
     return kExitInvalid;
   }
+  // The checker guidance certifies with: the problem's, keeping certify_clearance_fraction of
+  // its clearance from the obstacles (the rest absorbs the tracking errors).
+  sc::Problem certify_problem = problem;
+  certify_problem.planner.clearance_m *= cl.certify_clearance_fraction;
+  sbmpo::app::Environment certify_env;
+  if (const sc::ProblemError e = sbmpo::app::build_environment(certify_problem, certify_env)) {
+    say(io::ScenarioError::format(s.file, e.field, e.message));
+    return kExitInvalid;
+  }
   // The replanning planners: the problem's settings, the replan budget as their budget: work
   // (expansions, no clock: deterministic) or, with replan_budget_expansions 0, the wall clock.
   const bool work_budget = cl.replan_budget_expansions > 0;
@@ -828,7 +837,7 @@ int run_closed_loop(const ClosedLoopArgs& a) {
         const int k = mine[slot];
         sc::RunOutcome r = sc::simulate_run(rp, nominal, problem.start, problem.spacecraft, problem.goal,
                                             problem.planner.model, dynamics, truth_env, opt,
-                                            sc::run_seed(cl.seed, static_cast<std::uint64_t>(k)), k);
+                                            sc::run_seed(cl.seed, static_cast<std::uint64_t>(k)), k, &certify_env);
         Kept& out = kept[slot];
         const std::size_t stride = std::max<std::size_t>(1, r.states.size() / 400);
         for (std::size_t i = 0; i < r.states.size(); i += stride) out.positions.push_back(r.states[i].segment<3>(sc::kPos));
@@ -913,6 +922,7 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   j["control_rate_hz"] = cl.control_rate_hz;
   j["thrust_reserve"] = cl.thrust_reserve;
   j["abort_horizon_s"] = cl.abort_horizon_s;
+  j["certify_clearance_fraction"] = cl.certify_clearance_fraction;
   const auto& d = cl.dispersions;
   j["dispersions"] = {{"start_position_m", d.start_position_m},
                       {"start_velocity_mps", d.start_velocity_mps},
@@ -953,6 +963,8 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   j["replans_warm_incumbent"] = sum.replans_warm;
   j["replan_latency_s"] = spread_json(sum.replan_latency_s, 1.0, true);
   j["replan_expansions"] = spread_json(sum.replan_expansions, 1.0, true);
+  j["replan_cycle_cpu_s"] = spread_json(sum.replan_cycle_cpu_s, 1.0, true);  // thread CPU time, free of preemption
+  j["cycle_cpu_s"] = spread_json(sum.cycle_cpu_s, 1.0, true);
   if (!a.open_loop) {
     j["initial_plan_latency_s"] = spread_json(sum.initial_plan_latency_s, 1.0, true);
     j["initial_plans_unsolved"] = sum.initial_plans_unsolved;

@@ -26,11 +26,12 @@ closed_loop:                              # sbmpo-plan THIS.yaml --closed-loop -
   runs: 100                               # Monte Carlo runs
   seed: 1                                 # run k has the seed run_seed(1, k) (runs.csv lists it)
   replan_every_s: 30.0                    # replanning period along the flown trajectory, s
-  replan_budget_expansions: 3000          # work budget of one replan (no clock: reproducible)
+  replan_budget_expansions: 80            # work budget of one replan (no clock: reproducible)
   replan_budget_s: 0.05                   # wall-clock budget, s, flown when the work budget is 0
   control_rate_hz: 1.0                    # tracking control between replans
   thrust_reserve: 0.1                     # replans plan with 90 % of the thrust: feedback authority
   abort_horizon_s: 600                    # fallbacks (coast, avoidance burn) verified clear this long
+  certify_clearance_fraction: 0.5         # certify keeping half of planner.clearance_m
   dispersions:                            # 1-sigma, Gaussian, independent per axis
     start_position_m: 1.0
     start_velocity_mps: 0.005

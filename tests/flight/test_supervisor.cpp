@@ -159,7 +159,7 @@ TEST(Supervisor, AvoidWhenDriftHitsAndABurnClears) {
   EXPECT_NEAR(u.segment<3>(sc::kTorque).norm(), 0.0, 1e-15);
 }
 
-TEST(Supervisor, HoldWhenNothingClears) {
+TEST(Supervisor, HoldWhenNoDriftOrBurnClears) {
   const Scene<Bubble> s(Bubble{3.0});
   const auto sup = s.supervisor(1.0);
   sc::State x = at_rest(Eigen::Vector3d(0.5, 0.0, 0.0));
@@ -167,7 +167,8 @@ TEST(Supervisor, HoldWhenNothingClears) {
   const sc::FallbackChoice f = sup.choose_fallback(x, Eigen::Vector3d(-1.0, 0.0, 0.0));
   EXPECT_EQ(f.mode, sc::FlightMode::Hold);
   EXPECT_EQ(f.candidates_clear, 0);
-  EXPECT_TRUE(std::isnan(f.predicted_clearance_m));
+  EXPECT_TRUE(f.verified) << "braking and keeping station stays in the bubble";
+  EXPECT_TRUE(sup.predict_hold(x).clear);
   // The hold law brakes (0.05 m/s at 0.01 m/s^2: 5 s, 0.125 m), then keeps station there.
   sc::ModelPlant<sc::FreeSpace> plant(s.craft, s.mo, sc::FreeSpace{});
   plant.reset(x, 0.0);
@@ -186,4 +187,33 @@ TEST(Supervisor, HoldWhenNothingClears) {
   EXPECT_NEAR(point[0], 0.5 + 0.125, 0.02);
   EXPECT_LT(plant.state().segment<3>(sc::kVel).norm(), 1e-3);
   EXPECT_LT((plant.state().segment<3>(sc::kPos) - point).norm(), 0.02);
+}
+
+namespace {
+//! Valid only on the near side of the plane x = 10 m (no min_clearance).
+struct Wall {
+  bool state_valid(const sc::State& x) const noexcept { return x[sc::kPos] < 10.0; }
+  bool edge_valid(const sc::State&, const sc::State& b, double) const noexcept { return state_valid(b); }
+};
+}  // namespace
+
+TEST(Supervisor, WhenNothingIsVerifiedTheLongestClear) {
+  // 0.5 m/s toward a wall 10 m ahead: the coast hits it in 20 s, braking at 0.01 m/s² needs
+  // 12.5 m; nothing is clear for the horizon, and the choice is what stays clear the longest.
+  const Scene<Wall> s(Wall{});
+  const auto sup = s.supervisor(1.0);
+  sc::State x = at_rest(Eigen::Vector3d::Zero());
+  x[sc::kVel] = 0.5;
+  const auto coast = sup.predict(x, Eigen::Vector3d::Zero(), 0.0);
+  EXPECT_FALSE(coast.clear);
+  EXPECT_NEAR(coast.clear_for_s, 18.0, 1e-9) << "the last 2 s prediction step before the wall";
+  EXPECT_FALSE(sup.predict_hold(x).clear);
+  const sc::FallbackChoice f = sup.choose_fallback(x, Eigen::Vector3d(-1.0, 0.0, 0.0));
+  EXPECT_FALSE(f.verified);
+  EXPECT_EQ(f.candidates_clear, 0);
+  // Braking (hold, or a 30 s burn back along x) reaches the wall at 27.6 s.
+  EXPECT_NEAR(f.clear_for_s, 26.0, 1e-9);
+  EXPECT_GT(f.clear_for_s, coast.clear_for_s);
+  EXPECT_TRUE(f.mode == sc::FlightMode::Hold ||
+              (f.mode == sc::FlightMode::Avoid && f.direction_T.dot(Eigen::Vector3d::UnitX()) < -0.99));
 }

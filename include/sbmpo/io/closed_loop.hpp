@@ -21,7 +21,7 @@ struct ClosedLoopSettings {
   //! then a function of the seed, and a campaign bit-identical for any --jobs, load or shard).
   //! 0: the wall-clock replan_budget_s instead (the flight setting; results then depend on the
   //! machine's speed and load).
-  int replan_budget_expansions = 3000;
+  int replan_budget_expansions = 80;
   //! The replans aim at the goal tolerances times this (0, 1]: a guidance margin, so that the
   //! open-loop stretch after the last replan ends inside the full tolerance. Success is judged
   //! on the full tolerance.
@@ -38,6 +38,10 @@ struct ClosedLoopSettings {
   //! A fallback (coast, avoidance burn) is verified clear of the obstacles and keep-out zones
   //! for this long, s (spacecraft/flight/supervisor.hpp).
   double abort_horizon_s = 600.0;
+  //! The supervisor certifies plans and verifies fallbacks keeping this fraction of
+  //! planner.clearance_m from the obstacles, in [0, 1]: the rest of the planning margin absorbs
+  //! the tracking errors (1: the planner's own margin; success asks for no contact at all).
+  double certify_clearance_fraction = 0.5;
   struct Dispersions {
     double start_position_m = 0.0;               //!< target frame
     double start_velocity_mps = 0.0;             //!< target frame
@@ -63,6 +67,7 @@ struct ClosedLoopSettings {
     if (!(control_rate_hz >= 0.0) || !(control_rate_hz <= 100.0)) return "control_rate_hz";
     if (!(thrust_reserve >= 0.0) || !(thrust_reserve <= 0.5)) return "thrust_reserve";
     if (!(abort_horizon_s > 0.0) || !(abort_horizon_s <= 1e5)) return "abort_horizon_s";
+    if (!(certify_clearance_fraction >= 0.0) || !(certify_clearance_fraction <= 1.0)) return "certify_clearance_fraction";
     const Dispersions& d = dispersions;
     struct Item {
       double v, max;
@@ -96,6 +101,7 @@ struct ClosedLoopSettings {
     if (key == "control_rate_hz") return 100.0;
     if (key == "thrust_reserve") return 0.5;
     if (key == "abort_horizon_s") return 1e5;
+    if (key == "certify_clearance_fraction") return 1.0;
     if (key.find("position_m") != std::string::npos) return 1e7;
     if (key.find("velocity_mps") != std::string::npos) return 1e3;
     if (key.find("angular_velocity_deg_s") != std::string::npos) return 360.0;

@@ -43,6 +43,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <ctime>
 #include <limits>
 #include <random>
 #include <type_traits>
@@ -138,6 +139,15 @@ struct ClosedLoopOptions {
 
 namespace detail::closed_loop {
 
+//! This thread's CPU time, s (0 where the platform has no per-thread clock).
+inline double thread_cpu_s() noexcept {
+#if defined(CLOCK_THREAD_CPUTIME_ID)
+  timespec ts{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) == 0) return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+#endif
+  return 0.0;
+}
+
 template <class A, class = void>
 struct has_actuator_draws : std::false_type {};
 template <class A>
@@ -150,15 +160,18 @@ struct has_actuator_draws<A, std::void_t<decltype(ActuatorDraws(std::declval<con
 //! wraps a configured RendezvousPlanner (its goal is the problem's; its craft the chaser, or the
 //! chaser with a thrust reserve kept for the feedback), `nominal` the plan from the undispersed
 //! start `nominal_start` (flown open loop, and the first warm start closed loop), `vehicle` the
-//! real chaser (guidance's gains and limits; the delta-v's mass), `goal` the success region, `truth_checker` the success checker. The
-//! models are reset here from the run seed: the start dispersion from the run seed itself, the
-//! actuator and the navigation from their own streams (random.hpp). `replanner` is reused
-//! across runs (it holds no state between them).
+//! real chaser (guidance's gains and limits; the delta-v's mass), `goal` the success region,
+//! `truth_checker` the success checker, `certify_checker` the checker guidance certifies plans
+//! and verifies fallbacks with (nullptr: the planner's). The models are reset here from the run
+//! seed: the start dispersion from the run seed itself, the actuator and the navigation from
+//! their own streams (random.hpp). `replanner` is reused across runs (it holds no state between
+//! them).
 template <class Checker, class Dynamics, class TruthChecker, class Plant, class Actuator, class Navigation>
 RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
                         const typename Replanner<Checker, Dynamics>::ResultType& nominal, const State& nominal_start,
                         const SpacecraftParams& vehicle, const GoalRegion& goal, const TruthChecker& truth_checker, const ClosedLoopOptions& opt,
-                        std::uint64_t seed, int index, Plant& plant, Actuator& actuator, Navigation& navigation) {
+                        std::uint64_t seed, int index, Plant& plant, Actuator& actuator, Navigation& navigation,
+                        const Checker* certify_checker = nullptr) {
   static_assert(check_plant<Plant>::value, "Plant interface (flight/plant.hpp): reset, advance, state, time_s");
   static_assert(check_actuator<Actuator>::value, "Actuator interface (flight/actuator.hpp): reset, apply");
   static_assert(check_navigation<Navigation>::value, "Navigation interface (flight/navigation.hpp): reset, estimate");
@@ -182,7 +195,7 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
   const double mass_kg = vehicle.mass_kg;
   if (replanner.planner().model() == nullptr) return out;  // an unconfigured planner: nothing to fly
 
-  Guidance<Checker, Dynamics> guidance(replanner, opt.guidance(), vehicle);
+  Guidance<Checker, Dynamics> guidance(replanner, opt.guidance(), vehicle, certify_checker);
   guidance.start(nominal, 0.0);
   const double t_cap = opt.max_time_factor * std::max(replanner.end_time_s(), 1.0);
 
@@ -230,7 +243,8 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
     if (c.fallback_entered) {
       ++out.fallbacks[static_cast<int>(c.fallback.mode)];
       if (opt.record_trajectory)
-        out.fallback_events.push_back({t, c.fallback.mode, est.segment<3>(kPos), c.fallback.predicted_clearance_m});
+        out.fallback_events.push_back({t, c.fallback.mode, est.segment<3>(kPos), c.fallback.predicted_clearance_m,
+                                       c.certification_failed ? c.certificate.failed_at_s - t : -1.0});
     }
   };
   check_state(x, 0.0);
@@ -246,7 +260,11 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
       out.cold_latency_s.push_back(c.planning_time_s);
       if (!c.solved()) ++out.cold_unsolved;
     }
+    const double cpu0 = detail::closed_loop::thread_cpu_s();
     const CycleReport& c = guidance.cycle(t, est);
+    const double cpu = detail::closed_loop::thread_cpu_s() - cpu0;
+    if (c.replan.cause != ReplanCause::None && !c.replan.initial) out.replan_cycle_cpu_s.push_back(cpu);
+    else out.cycle_cpu_s.push_back(cpu);
     mode = c.mode;
     tally(c);
     if (c.plan_finished || t >= t_cap - kEps) break;
@@ -291,12 +309,13 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
                         const typename Replanner<Checker, Dynamics>::ResultType& nominal, const State& nominal_start,
                         const SpacecraftParams& craft, const GoalRegion& goal, const ModelOptions& model_options,
                         const Dynamics& dynamics, const TruthChecker& truth_checker,
-                        const ClosedLoopOptions& opt, std::uint64_t seed, int index = 0) {
+                        const ClosedLoopOptions& opt, std::uint64_t seed, int index = 0,
+                        const Checker* certify_checker = nullptr) {
   ModelPlant<Dynamics> plant(craft, model_options, dynamics, opt.refinement);
   DispersedActuator actuator = opt.dispersions.actuator();
   WhiteNoiseNavigation navigation = opt.dispersions.navigation_model();
   return simulate_run(replanner, nominal, nominal_start, craft, goal, truth_checker, opt, seed, index, plant, actuator,
-                      navigation);
+                      navigation, certify_checker);
 }
 
 }  // namespace sbmpo::spacecraft

@@ -77,7 +77,9 @@ std::map<std::string, std::string> runs_table(const fs::path& file) {
 //! The summary without its clock measurements.
 nlohmann::json summary(const fs::path& file) {
   nlohmann::json j = nlohmann::json::parse(slurp(file.string()));
-  for (const char* k : {"wall_time_s", "jobs", "replan_latency_s", "initial_plan_latency_s"}) j.erase(k);
+  for (const char* k : {"wall_time_s", "jobs", "replan_latency_s", "initial_plan_latency_s", "replan_cycle_cpu_s",
+                        "cycle_cpu_s"})
+    j.erase(k);
   return j;
 }
 

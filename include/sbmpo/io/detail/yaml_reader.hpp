@@ -550,7 +550,8 @@ inline ClosedLoopSettings read_closed_loop(const Reader& rd, const Item& it) {
   ClosedLoopSettings c;
   if (it.node.IsNull()) return c;
   rd.expect_map(it, {"runs", "seed", "replan_every_s", "replan_budget_s", "replan_budget_expansions", "replan_goal_scale",
-                     "replan_improve_iterations", "control_rate_hz", "thrust_reserve", "abort_horizon_s", "dispersions"});
+                     "replan_improve_iterations", "control_rate_hz", "thrust_reserve", "abort_horizon_s",
+                     "certify_clearance_fraction", "dispersions"});
   if (const Item k = rd.child(it, "runs"); Reader::present(k)) c.runs = static_cast<int>(rd.integer(k, 1, 1000000));
   if (const Item k = rd.child(it, "seed"); Reader::present(k)) c.seed = rd.unsigned64(k);
   if (const Item k = rd.child(it, "replan_every_s"); Reader::present(k)) c.replan_every_s = rd.positive(k);
@@ -563,6 +564,8 @@ inline ClosedLoopSettings read_closed_loop(const Reader& rd, const Item& it) {
   if (const Item k = rd.child(it, "control_rate_hz"); Reader::present(k)) c.control_rate_hz = rd.non_negative(k);
   if (const Item k = rd.child(it, "thrust_reserve"); Reader::present(k)) c.thrust_reserve = rd.non_negative(k);
   if (const Item k = rd.child(it, "abort_horizon_s"); Reader::present(k)) c.abort_horizon_s = rd.positive(k);
+  if (const Item k = rd.child(it, "certify_clearance_fraction"); Reader::present(k))
+    c.certify_clearance_fraction = rd.non_negative(k);
   const Item d = rd.child(it, "dispersions");
   if (Reader::present(d) && !d.node.IsNull()) {
     auto& ds = c.dispersions;

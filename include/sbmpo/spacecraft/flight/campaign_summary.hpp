@@ -40,6 +40,7 @@ struct CampaignSummary {
   int runs = 0, successes = 0, in_goal = 0, collisions = 0;
   Spread delta_v_mps, position_error_m, velocity_error_mps, attitude_error_rad, rate_error_radps;
   Spread replans_per_run, replan_latency_s, replan_expansions, duration_s, initial_plan_latency_s;
+  Spread replan_cycle_cpu_s, cycle_cpu_s;  //!< thread CPU time of guidance cycles with / without a replan
   int replans_unsolved = 0, replans_warm = 0, replans_total = 0, initial_plans_unsolved = 0;
   double worst_clearance_m = std::numeric_limits<double>::infinity();
   int replans_uncertified = 0, certification_failures = 0;
@@ -52,7 +53,7 @@ struct CampaignSummary {
 
 inline CampaignSummary summarize(const std::vector<RunOutcome>& runs) {
   CampaignSummary s;
-  std::vector<double> dv, pe, ve, ae, we, rp, lat, ex, du, init;
+  std::vector<double> dv, pe, ve, ae, we, rp, lat, ex, du, init, rcpu, cpu;
   for (const RunOutcome& r : runs) {
     ++s.runs;
     s.successes += r.success ? 1 : 0;
@@ -78,6 +79,8 @@ inline CampaignSummary summarize(const std::vector<RunOutcome>& runs) {
     du.push_back(r.duration_s);
     lat.insert(lat.end(), r.replan_latency_s.begin(), r.replan_latency_s.end());
     ex.insert(ex.end(), r.replan_expansions.begin(), r.replan_expansions.end());
+    rcpu.insert(rcpu.end(), r.replan_cycle_cpu_s.begin(), r.replan_cycle_cpu_s.end());
+    cpu.insert(cpu.end(), r.cycle_cpu_s.begin(), r.cycle_cpu_s.end());
   }
   s.delta_v_mps = spread(dv);
   s.position_error_m = spread(pe);
@@ -87,6 +90,8 @@ inline CampaignSummary summarize(const std::vector<RunOutcome>& runs) {
   s.replans_per_run = spread(rp);
   s.replan_latency_s = spread(lat);
   s.replan_expansions = spread(ex);
+  s.replan_cycle_cpu_s = spread(rcpu);
+  s.cycle_cpu_s = spread(cpu);
   s.duration_s = spread(du);
   s.initial_plan_latency_s = spread(init);
   return s;

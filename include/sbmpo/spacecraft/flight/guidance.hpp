@@ -15,8 +15,8 @@
 //!     replan at once (unless a replan was already tried in this cycle); when that gives no
 //!     certified plan, enter the fallback the supervisor chooses (coast, avoid, hold). A replan
 //!     that fails therefore never leaves the vehicle flying a plan the checker rejected.
-//!  3. While a coast or an avoidance drift is flown, each failed retry re-verifies it from the
-//!     new estimate and chooses again when it no longer holds.
+//!  3. While a fallback is flown, each failed retry re-verifies it from the new estimate and
+//!     chooses again when it no longer holds (an unverified one: always).
 //!  4. Command: about a plan, the tracking law (tracking.hpp) at the plan's reference and
 //!     feed-forward at t (control_rate_hz = 0: the plan's control as it is); coast: nothing;
 //!     avoid: the burn along its direction (from the estimated attitude) until its end, then
@@ -73,6 +73,7 @@ struct CycleReport {
   bool plan_finished = false;              //!< a plan is flown and it has ended: arrived
   bool saturated = false;                  //!< the tracking law clipped an axis
   bool certification_failed = false;       //!< the plan flown until now was not certified
+  Certificate certificate{};               //!< the certification of the plan flown (when checked)
   bool fallback_entered = false;           //!< a fallback was (re)chosen in this cycle
   FallbackChoice fallback{};               //!< ... that one
   ReplanReport replan{};                   //!< the replan of this cycle (cause None: none)
@@ -86,17 +87,22 @@ class Guidance {
   using Hazards = decltype(hazards_of(std::declval<const Checker&>()));
   using Supervisor = SafetySupervisor<Checker, Hazards, Dynamics>;
 
-  //! `replanner`'s facade must be configured (its model gives the dynamics and the whole
-  //! checker, which must stay in place while this object lives). `vehicle` is the real chaser:
-  //! its mass, inertia and limits set the tracking gains and the clipping, and the fallbacks'
-  //! burns; a planner configured with less thrust than the vehicle has (a reserve) leaves the
-  //! feedback that much authority about its plans. No allocation.
-  Guidance(ReplannerT& replanner, const GuidanceOptions& options, const SpacecraftParams& vehicle) noexcept
-      : rp_(&replanner), opt_(options), hazards_(hazards_of(model().checker())),
-        supervisor_(vehicle, model().options(), model().dynamics(), model().checker(), hazards_,
+  //! `replanner`'s facade must be configured (its model gives the dynamics). `vehicle` is the
+  //! real chaser: its mass, inertia and limits set the tracking gains and the clipping, and the
+  //! fallbacks' burns; a planner configured with less thrust than the vehicle has (a reserve)
+  //! leaves the feedback that much authority about its plans. `certify` is the whole checker
+  //! plans are certified with and fallbacks verified against (its hazards, hazards.hpp); nullptr:
+  //! the planner's own. A certifying checker with smaller margins than the planner's leaves the
+  //! difference to the tracking errors. Checkers must stay in place while this object lives.
+  //! No allocation.
+  Guidance(ReplannerT& replanner, const GuidanceOptions& options, const SpacecraftParams& vehicle,
+           const Checker* certify = nullptr) noexcept
+      : rp_(&replanner), opt_(options), certify_(certify != nullptr ? certify : &model().checker()),
+        hazards_(hazards_of(*certify_)),
+        supervisor_(vehicle, model().options(), model().dynamics(), *certify_, hazards_,
                     TrackingController(vehicle, tracking_gains(vehicle, period_s(), options.tracking)), period_s(),
                     options.supervisor) {}
-  //! The vehicle is the planner's own chaser.
+  //! The vehicle is the planner's own chaser, plans are certified with the planner's checker.
   Guidance(ReplannerT& replanner, const GuidanceOptions& options) noexcept
       : Guidance(replanner, options, replanner.planner().craft()) {}
   Guidance(const Guidance&) = delete;
@@ -129,6 +135,7 @@ class Guidance {
     }
     if (opt_.supervise && !is_fallback(mode_) && !adopted) {
       const Certificate c = supervisor_.certify(adopted_plan_view(*rp_), t_s, estimate);
+      rep.certificate = c;
       if (!c.ok) {
         rep.certification_failed = true;
         if (opt_.replan && rep.replan.cause == ReplanCause::None) {
@@ -137,12 +144,18 @@ class Guidance {
         }
         if (!adopted) enter_fallback(t_s, estimate);
       }
-    } else if (is_fallback(mode_) && mode_ != FlightMode::Hold && rep.replan.cause == ReplanCause::Retry &&
-               !adopted) {
-      // Still falling back: does the coast (or the rest of the burn, then the coast) still hold?
-      const double burn_left = mode_ == FlightMode::Avoid ? std::max(0.0, burn_end_ - t_s) : 0.0;
-      const Eigen::Vector3d dir = burn_left > 0.0 ? fallback_.direction_T : Eigen::Vector3d::Zero();
-      if (!supervisor_.predict(estimate, dir, burn_left, nullptr)) enter_fallback(t_s, estimate);
+    } else if (is_fallback(mode_) && rep.replan.cause == ReplanCause::Retry && !adopted) {
+      // Still falling back: does what is flown (the rest of the burn and the drift, or the hold)
+      // still hold from the new estimate? An unverified fallback is chosen again at every retry.
+      bool holds = false;
+      if (fallback_.verified && mode_ == FlightMode::Hold) {
+        holds = supervisor_.predict_hold(estimate).clear;
+      } else if (fallback_.verified) {
+        const double burn_left = mode_ == FlightMode::Avoid ? std::max(0.0, burn_end_ - t_s) : 0.0;
+        const Eigen::Vector3d dir = burn_left > 0.0 ? fallback_.direction_T : Eigen::Vector3d::Zero();
+        holds = supervisor_.predict(estimate, dir, burn_left).clear;
+      }
+      if (!holds) enter_fallback(t_s, estimate);
     }
     command(t_s, estimate, rep);
     return rep;
@@ -191,7 +204,7 @@ class Guidance {
   }
 
   void enter_fallback(double t_s, const State& est) noexcept {
-    const Eigen::Vector3d axis = approach_axis_of(model().checker());
+    const Eigen::Vector3d axis = approach_axis_of(*certify_);
     Eigen::Vector3d retreat = axis;
     if (!(retreat.norm() > 0.0)) {
       const Eigen::Vector3d away = est.segment<3>(kPos) - rp_->planner().goal().position_m;
@@ -256,6 +269,7 @@ class Guidance {
 
   ReplannerT* rp_;
   GuidanceOptions opt_;
+  const Checker* certify_;
   Hazards hazards_;
   Supervisor supervisor_;
   FlightMode mode_ = FlightMode::Nominal;

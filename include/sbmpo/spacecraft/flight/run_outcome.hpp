@@ -29,6 +29,9 @@ struct FallbackEvent {
   FlightMode mode = FlightMode::Hold;                      //!< Coast, Avoid or Hold
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();    //!< the estimate's, target frame
   double predicted_clearance_m = 0.0;                      //!< FallbackChoice's (NaN for Hold)
+  //! How far ahead the plan given up was predicted to break the checker, s (-1: no plan was
+  //! given up, e.g. a fallback chosen again while one was flown).
+  double violation_ahead_s = -1.0;
 };
 
 struct RunOutcome {
@@ -47,6 +50,9 @@ struct RunOutcome {
   int replans_warm = 0;          //!< of those, how many had the warm start as first incumbent
   std::vector<double> replan_latency_s;  //!< planning_time_s of each in-flight replan
   std::vector<double> replan_expansions; //!< expansions (the planner's iterations) of each in-flight replan
+  //! Thread CPU time of each guidance cycle, s (the cycles with an in-flight replan, and the
+  //! others): what the flight computer would spend, free of the preemption a wall clock counts.
+  std::vector<double> replan_cycle_cpu_s, cycle_cpu_s;
   std::vector<double> cold_latency_s;    //!< cold_probe: planning_time_s of the cold plans
   int cold_unsolved = 0;                 //!< cold_probe: cold plans that found nothing
   bool initial_plan_solved = false;      //!< the t = 0 plan from the estimated start (closed loop)

@@ -25,7 +25,9 @@
 //!     largest worst clearance is flown (ties: the first in the order above).
 //!  3. Hold: brake along -v at full thrust until |v| < hold_speed_mps, then keep station at
 //!     that point (the tracking law's gains about a fixed point, with the natural acceleration
-//!     cancelled). Not verified: it is what remains.
+//!     cancelled), when its prediction is clear for abort_horizon_s.
+//!  4. None of them verified: the one (coast, any burn, hold) whose prediction stays clear the
+//!     longest (FallbackChoice::verified false): the retries then have that long to find a plan.
 //! Predictions use the planner's model at `abort_step_s` steps; "clear" means every state and
 //! edge passes the hazard checker.
 
@@ -89,10 +91,12 @@ struct FallbackChoice {
   AvoidDirection direction = AvoidDirection::AwayFromHazard;  //!< Avoid
   Eigen::Vector3d direction_T = Eigen::Vector3d::Zero();      //!< Avoid: unit, target frame
   double burn_s = 0.0;                                        //!< Avoid
-  //! Worst hazard clearance of the verified prediction, m (+inf: the hazard checker has no
-  //! clearance; NaN for Hold, which is not predicted).
+  //! Worst hazard clearance of the prediction (until it is no longer clear), m (+inf: the
+  //! hazard checker has no clearance).
   double predicted_clearance_m = std::numeric_limits<double>::quiet_NaN();
-  int candidates_clear = 0;                                   //!< Avoid: how many were clear
+  double clear_for_s = 0.0;      //!< how long the prediction stays clear, s
+  bool verified = true;          //!< clear for the whole horizon (false: the longest-clear of all)
+  int candidates_clear = 0;      //!< Avoid: how many burns were clear
 };
 
 template <class Checker, class Hazards, class Dynamics>
@@ -154,10 +158,20 @@ class SafetySupervisor {
   //! "back along the approach axis" (zero: that candidate is left out).
   FallbackChoice choose_fallback(const State& x, const Eigen::Vector3d& retreat_T) const noexcept {
     FallbackChoice f;
-    double clear = 0.0;
-    if (predict(x, Eigen::Vector3d::Zero(), 0.0, &clear)) {
+    Prediction p = predict(x, Eigen::Vector3d::Zero(), 0.0);
+    Prediction longest = p;  // the candidate clear the longest, for when none is verified
+    FallbackChoice longest_choice;
+    longest_choice.mode = FlightMode::Coast;
+    const auto keep_longest = [&](const Prediction& q, const FallbackChoice& c) noexcept {
+      if (q.clear_for_s > longest.clear_for_s) {
+        longest = q;
+        longest_choice = c;
+      }
+    };
+    if (p.clear) {
       f.mode = FlightMode::Coast;
-      f.predicted_clearance_m = clear;
+      f.predicted_clearance_m = p.worst_clearance_m;
+      f.clear_for_s = p.clear_for_s;
       return f;
     }
     Eigen::Vector3d dirs[kAvoidDirections];
@@ -168,49 +182,75 @@ class SafetySupervisor {
       if (!usable[d]) continue;
       for (int b = 0; b < kAvoidBurns; ++b) {
         if (!(options_.avoid_burn_s[b] > 0.0)) continue;
-        if (!predict(x, dirs[d], options_.avoid_burn_s[b], &clear)) continue;
+        FallbackChoice c;
+        c.mode = FlightMode::Avoid;
+        c.direction = static_cast<AvoidDirection>(d);
+        c.direction_T = dirs[d];
+        c.burn_s = options_.avoid_burn_s[b];
+        p = predict(x, dirs[d], c.burn_s);
+        keep_longest(p, c);
+        if (!p.clear) continue;
         ++f.candidates_clear;
-        if (!found || clear > f.predicted_clearance_m) {
+        if (!found || p.worst_clearance_m > f.predicted_clearance_m) {
           found = true;
-          f.mode = FlightMode::Avoid;
-          f.direction = static_cast<AvoidDirection>(d);
-          f.direction_T = dirs[d];
-          f.burn_s = options_.avoid_burn_s[b];
-          f.predicted_clearance_m = clear;
+          const int n = f.candidates_clear;
+          f = c;
+          f.candidates_clear = n;
+          f.predicted_clearance_m = p.worst_clearance_m;
+          f.clear_for_s = p.clear_for_s;
         }
       }
     }
-    if (!found) {
-      f.mode = FlightMode::Hold;
-      f.predicted_clearance_m = std::numeric_limits<double>::quiet_NaN();
+    if (found) return f;
+    FallbackChoice h;
+    h.mode = FlightMode::Hold;
+    p = predict_hold(x);
+    if (p.clear) {
+      h.predicted_clearance_m = p.worst_clearance_m;
+      h.clear_for_s = p.clear_for_s;
+      return h;
     }
-    return f;
+    keep_longest(p, h);
+    // Nothing is verified: the candidate whose prediction stays clear the longest (the retries
+    // may find a plan before it would touch anything).
+    longest_choice.verified = false;
+    longest_choice.predicted_clearance_m = longest.worst_clearance_m;
+    longest_choice.clear_for_s = longest.clear_for_s;
+    return longest_choice;
   }
 
-  //! Whether free drift from `x` (a burn along unit `dir_T` for burn_s first, when burn_s > 0)
-  //! stays clear of the hazards for abort_horizon_s after it; `worst_clearance_m` gets the
-  //! prediction's lowest hazard clearance (+inf without one).
+  //! What a fallback's prediction showed: clear for the whole horizon or not, for how long it
+  //! was clear (s, from its start), and its lowest hazard clearance until then (+inf without one).
+  struct Prediction {
+    bool clear = false;
+    double clear_for_s = 0.0;
+    double worst_clearance_m = std::numeric_limits<double>::infinity();
+  };
+
+  //! Free drift from `x` (a burn along unit `dir_T` for burn_s first, when burn_s > 0), predicted
+  //! for burn_s + abort_horizon_s against the hazards.
+  Prediction predict(const State& x, const Eigen::Vector3d& dir_T, double burn_s) const noexcept {
+    return run_prediction(x, burn_s, [&](const State& xs, double t) noexcept {
+      return t < burn_s - 1e-9 ? burn_command(xs, dir_T) : Control::Zero();
+    });
+  }
+  //! The hold law from `x` (brake, then keep station), predicted for abort_horizon_s.
+  Prediction predict_hold(const State& x) const noexcept {
+    bool station = false;
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();
+    return run_prediction(x, 0.0, [&](const State& xs, double) noexcept {
+      if (!station && xs.segment<3>(kVel).norm() < options_.hold_speed_mps) {
+        station = true;
+        point = xs.segment<3>(kPos);
+      }
+      return hold_command(xs, station, point);
+    });
+  }
+  //! predict() as a yes or no, with the worst clearance when clear (tests, re-verification).
   bool predict(const State& x, const Eigen::Vector3d& dir_T, double burn_s, double* worst_clearance_m) const noexcept {
-    const double total = std::max(0.0, burn_s) + options_.abort_horizon_s;
-    const double h = options_.abort_step_s > 0.0 ? options_.abort_step_s : 1.0;
-    double worst = detail::flight::clearance_of(*hazards_, x);
-    if (!hazards_->state_valid(x)) return false;
-    State xs = x;
-    double t = 0.0;
-    for (int steps = 0; t < total - 1e-9; ++steps) {
-      if (steps >= options_.max_prediction_steps) return false;
-      const bool burning = t < burn_s - 1e-9;
-      const double dt = burning ? std::min(h, burn_s - t) : std::min(h, total - t);
-      const Control u = burning ? burn_command(xs, dir_T) : Control::Zero();
-      const State xn = model_.step(xs, u, dt);
-      if (!xn.allFinite() || !detail::flight::edge_ok(*hazards_, xs, u, xn, dt) || !hazards_->state_valid(xn))
-        return false;
-      worst = std::fmin(worst, detail::flight::clearance_of(*hazards_, xn));
-      xs = xn;
-      t += dt;
-    }
-    if (worst_clearance_m != nullptr) *worst_clearance_m = worst;
-    return true;
+    const Prediction p = predict(x, dir_T, burn_s);
+    if (p.clear && worst_clearance_m != nullptr) *worst_clearance_m = p.worst_clearance_m;
+    return p.clear;
   }
 
   //! The body thrust (no torque) giving the largest acceleration the thrust box allows along
@@ -251,6 +291,33 @@ class SafetySupervisor {
   double control_period_s() const noexcept { return period_s_; }
 
  private:
+  //! Fly `law(state, t)` (a body command, re-evaluated every abort_step_s, cut at burn_s) from x
+  //! for burn_s + abort_horizon_s on the planner's model against the hazards.
+  template <class Law>
+  Prediction run_prediction(const State& x, double burn_s, Law&& law) const noexcept {
+    Prediction p;
+    const double total = std::max(0.0, burn_s) + options_.abort_horizon_s;
+    const double h = options_.abort_step_s > 0.0 ? options_.abort_step_s : 1.0;
+    if (!hazards_->state_valid(x)) return p;
+    p.worst_clearance_m = detail::flight::clearance_of(*hazards_, x);
+    State xs = x;
+    double t = 0.0;
+    for (int steps = 0; t < total - 1e-9; ++steps) {
+      if (steps >= options_.max_prediction_steps) return p;
+      const double dt = t < burn_s - 1e-9 ? std::min(h, burn_s - t) : std::min(h, total - t);
+      const Control u = law(xs, t);
+      const State xn = model_.step(xs, u, dt);
+      if (!xn.allFinite() || !detail::flight::edge_ok(*hazards_, xs, u, xn, dt) || !hazards_->state_valid(xn))
+        return p;
+      p.worst_clearance_m = std::fmin(p.worst_clearance_m, detail::flight::clearance_of(*hazards_, xn));
+      xs = xn;
+      t += dt;
+      p.clear_for_s = t;
+    }
+    p.clear = true;
+    return p;
+  }
+
   //! The candidate directions (file comment) at x; usable[d] false when d has no direction.
   void candidate_directions(const State& x, const Eigen::Vector3d& retreat_T, Eigen::Vector3d* dirs,
                             bool* usable) const noexcept {
