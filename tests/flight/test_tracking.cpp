@@ -7,6 +7,7 @@
 #include "flight_fixtures.hpp"
 #include "sbmpo/spacecraft/closed_loop.hpp"
 #include "sbmpo/spacecraft/flight/plant.hpp"
+#include "sbmpo/spacecraft/flight/hazards.hpp"
 #include "sbmpo/spacecraft/flight/tracking.hpp"
 #include "sbmpo/spacecraft/scenarios.hpp"
 
@@ -125,4 +126,33 @@ TEST(Tracking, ADispersedRunTracksItsPlan) {
   }
   EXPECT_LT(fed, 0.5);
   EXPECT_GT(open, 2.0);
+}
+
+TEST(Tracking, APlumeRuleMasksTheThrustersAimedAtThePort) {
+  // A port at the origin with axis -y, the plume rule within 20 m and 30 deg; the chaser 10 m out
+  // on the axis, body aligned with T. Thrust +y (toward the port) exhausts along -y, away from it:
+  // allowed; thrust -y (braking away) exhausts along +y, straight at the port: masked.
+  sc::ApproachRules rules;
+  rules.enabled = true;
+  rules.port_position_m = Eigen::Vector3d::Zero();
+  rules.port_axis = -Eigen::Vector3d::UnitY();
+  rules.plume.enabled = true;
+  rules.plume.range_m = 20.0;
+  rules.plume.half_angle_rad = 30.0 * kDeg;
+  const sc::ApproachConstraints a(rules, sc::SpacecraftParams{}, 0.0);
+  const sc::State x = at_rest(Eigen::Vector3d(0.0, -10.0, 0.0));
+  const sc::ThrustMask m = sc::thrust_mask_of(a, x);
+  EXPECT_TRUE(m.allowed[1][0]);
+  EXPECT_FALSE(m.allowed[1][1]);
+  EXPECT_TRUE(m.allowed[0][0] && m.allowed[0][1] && m.allowed[2][0] && m.allowed[2][1]) << "sideways: 90 deg";
+  EXPECT_TRUE(sc::thrust_mask_of(a, at_rest(Eigen::Vector3d(0.0, -30.0, 0.0))).all()) << "out of the plume range";
+  // The tracking law then does not fire it: a reference 1 m farther out wants -y thrust.
+  const sc::SpacecraftParams craft;
+  const sc::TrackingController ctl(craft, sc::tracking_gains(craft, 1.0));
+  const sc::State ref = at_rest(Eigen::Vector3d(0.3, -11.0, 0.0));
+  const sc::Control free_u = ctl.command(x, ref, sc::Control::Zero());
+  const sc::Control masked = ctl.command(x, ref, sc::Control::Zero(), nullptr, m);
+  EXPECT_LT(free_u[sc::kThrust + 1], 0.0);
+  EXPECT_EQ(masked[sc::kThrust + 1], 0.0);
+  EXPECT_EQ(masked[sc::kThrust], free_u[sc::kThrust]) << "the allowed axes keep their law";
 }

@@ -234,7 +234,8 @@ class Guidance {
       const Control& u_ff = plan.controls[i];
       if (period > 0.0) {
         const State ref = plan.reference_at(supervisor_.model(), i, t_s);
-        rep.command_body = supervisor_.controller().command(est, ref, u_ff, &rep.saturated);
+        rep.command_body =
+            supervisor_.controller().command(est, ref, u_ff, &rep.saturated, supervisor_.thrust_mask(est));
       } else {
         rep.command_body = u_ff;
       }

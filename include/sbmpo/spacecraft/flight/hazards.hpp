@@ -23,6 +23,7 @@
 #include "sbmpo/constraints.hpp"
 #include "sbmpo/spacecraft/constraints/approach_constraints.hpp"
 #include "sbmpo/spacecraft/constraints/obstacle_field.hpp"
+#include "sbmpo/spacecraft/flight/tracking.hpp"
 #include "sbmpo/spacecraft/state.hpp"
 
 namespace sbmpo::spacecraft {
@@ -128,6 +129,30 @@ inline Eigen::Vector3d approach_axis_of(const ApproachConstraints& c) noexcept {
 template <class C>
 Eigen::Vector3d approach_axis_of(const C&) noexcept {
   return Eigen::Vector3d::Zero();
+}
+
+//! The thrusters the checker's plume rule lets fire at the pose of `x`: those whose exhaust keeps
+//! the rule's angle (plus the planner's plume margin) from the direction to the port; every one
+//! for a checker without the rule or out of its range.
+inline ThrustMask thrust_mask_of(const ApproachConstraints& a, const State& x) noexcept {
+  ThrustMask m;
+  if (!a.enabled() || !a.rules().plume.enabled) return m;
+  const Eigen::Vector3d r = x.segment<3>(kPos);
+  const Eigen::Vector4d q = x.segment<4>(kQuat);
+  for (int k = 0; k < 3; ++k)
+    for (int sgn = 0; sgn < 2; ++sgn) {
+      Eigen::Vector3d u = Eigen::Vector3d::Zero();
+      u[k] = sgn == 0 ? 1.0 : -1.0;  // any thrust above the firing threshold: its exhaust direction
+      m.allowed[k][sgn] = a.plume_margin_rad(r, q, u) >= a.options().plume_margin_rad;
+    }
+  return m;
+}
+inline ThrustMask thrust_mask_of(const sbmpo::AllOf<ObstacleField, ApproachConstraints>& c, const State& x) noexcept {
+  return thrust_mask_of(c.get<1>(), x);
+}
+template <class C>
+ThrustMask thrust_mask_of(const C&, const State&) noexcept {
+  return ThrustMask{};
 }
 
 }  // namespace sbmpo::spacecraft

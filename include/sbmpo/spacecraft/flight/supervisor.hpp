@@ -10,8 +10,9 @@
 //! dynamics, no dispersion) at the control period (cut at the plan's segment ends), up to
 //! `certify_horizon_s` ahead or the plan's end. It is certified when every predicted state and
 //! every predicted edge (with its control) passes the problem's whole checker: the obstacles
-//! with their planning margin and every approach rule (cone, closing speed, keep-out, plume,
-//! passive safety), as the planner itself checks them.
+//! and every approach rule (cone, closing speed, keep-out, plume, passive safety), as the
+//! planner itself checks them. Near a port with a plume rule the tracking law fires only the
+//! thrusters the rule allows (thrust_mask).
 //!
 //! ### Fallbacks (choose_fallback), in this order
 //!  1. Coast: free drift (no thrust, no torque) from the estimate stays clear of the HAZARDS
@@ -37,6 +38,7 @@
 
 #include "sbmpo/spacecraft/dynamics/model.hpp"
 #include "sbmpo/spacecraft/flight/checks.hpp"
+#include "sbmpo/spacecraft/flight/hazards.hpp"
 #include "sbmpo/spacecraft/flight/plan_view.hpp"
 #include "sbmpo/spacecraft/flight/tracking.hpp"
 #include "sbmpo/spacecraft/state.hpp"
@@ -83,6 +85,7 @@ struct Certificate {
   bool ok = false;
   double until_s = 0.0;        //!< flight time up to which the prediction was checked
   double failed_at_s = -1.0;   //!< flight time of the first rejected predicted edge (when !ok)
+  State failed_state = State::Zero();  //!< the predicted state that edge ends in (when !ok)
 };
 
 //! The fallback chosen, and what its prediction showed.
@@ -138,10 +141,11 @@ class SafetySupervisor {
         continue;
       }
       const Control& u_ff = plan.controls[i];
-      const Control u = period_s_ > 0.0 ? controller_.command(xs, ref, u_ff) : u_ff;
+      const Control u = period_s_ > 0.0 ? controller_.command(xs, ref, u_ff, nullptr, thrust_mask(xs)) : u_ff;
       const State xn = model_.step(xs, u, dt);
       if (!xn.allFinite() || !detail::flight::edge_ok(*checker_, xs, u, xn, dt) || !checker_->state_valid(xn)) {
         c.failed_at_s = tc;
+        c.failed_state = xn;
         return c;
       }
       xs = xn;
@@ -284,6 +288,9 @@ class SafetySupervisor {
                               model_.dynamics().natural_acceleration_mps2(r, v);
     return controller_.accelerate(q, w, a);
   }
+
+  //! The thrusters the certifying checker's plume rule lets the tracking law fire at x.
+  ThrustMask thrust_mask(const State& x) const noexcept { return thrust_mask_of(*checker_, x); }
 
   const SupervisorOptions& options() const noexcept { return options_; }
   const SpacecraftModel<NoObstacles, Dynamics>& model() const noexcept { return model_; }

@@ -14,7 +14,8 @@
 //!   tau  = clip( tau_ff + J (-kpa phi - kda (omega - omega_ref)) )    body torque, N m
 //!
 //! clip() limits each body axis to its box (|u_k| <= max_thrust_N[k], |tau_k| <= max_torque_Nm[k]):
-//! the thrusters of one axis saturate alone, the others keep their authority. The feed-forward
+//! the thrusters of one axis saturate alone, the others keep their authority. A thrust component
+//! whose thruster may not fire (ThrustMask: a plume rule near a port) is zeroed first. The feed-forward
 //! is turned from the reference attitude into the estimated one, so an attitude error does not
 //! point the plan's thrust the wrong way. Each axis of the error is then a sampled second-order
 //! loop, e'' + 2 zeta w e' + w² e = 0 while unsaturated (the natural acceleration under HCW,
@@ -79,6 +80,18 @@ inline TrackingGains tracking_gains(const SpacecraftParams& craft, double contro
   return g;
 }
 
+//! Which thrusters may fire: allowed[k][0] for +u_k (exhaust along -e_k of the body),
+//! allowed[k][1] for -u_k. The tracking law zeroes a thrust component whose thruster may not
+//! fire (a plume rule near a docking port: hazards.hpp, thrust_mask_of).
+struct ThrustMask {
+  bool allowed[3][2] = {{true, true}, {true, true}, {true, true}};
+  bool all() const noexcept {
+    for (const auto& a : allowed)
+      if (!a[0] || !a[1]) return false;
+    return true;
+  }
+};
+
 //! u clipped per body axis to the boxes of `craft`; `saturated` set when a component was cut.
 inline Control clip_to_limits(const Control& u, const SpacecraftParams& craft, bool* saturated = nullptr) noexcept {
   Control c = u;
@@ -111,7 +124,8 @@ class TrackingController {
 
   //! The body command at the estimate `x` for the reference `ref` and the feed-forward `u_ff`
   //! (body of the reference); `saturated` tells whether an axis was clipped.
-  Control command(const State& x, const State& ref, const Control& u_ff, bool* saturated = nullptr) const noexcept {
+  Control command(const State& x, const State& ref, const Control& u_ff, bool* saturated = nullptr,
+                  const ThrustMask& mask = ThrustMask{}) const noexcept {
     const Eigen::Vector3d a_fb = -gains_.kp_per_s2 * (x.segment<3>(kPos) - ref.segment<3>(kPos)) -
                                  gains_.kd_per_s * (x.segment<3>(kVel) - ref.segment<3>(kVel));
     const Quat q = x.segment<4>(kQuat), q_ref = ref.segment<4>(kQuat);
@@ -122,6 +136,8 @@ class TrackingController {
     Control u;
     u.segment<3>(kThrust) = rotate(quat_conjugate(q), f_T);
     u.segment<3>(kTorque) = u_ff.segment<3>(kTorque) + craft_.inertia_kgm2 * alpha;
+    for (int k = 0; k < 3; ++k)
+      if (!mask.allowed[k][u[kThrust + k] > 0.0 ? 0 : 1]) u[kThrust + k] = 0.0;
     return clip_to_limits(u, craft_, saturated);
   }
 
