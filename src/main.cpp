@@ -837,7 +837,8 @@ int run_closed_loop(const ClosedLoopArgs& a) {
         const int k = mine[slot];
         sc::RunOutcome r = sc::simulate_run(rp, nominal, problem.start, problem.spacecraft, problem.goal,
                                             problem.planner.model, dynamics, truth_env, opt,
-                                            sc::run_seed(cl.seed, static_cast<std::uint64_t>(k)), k, &certify_env);
+                                            sc::run_seed(cl.seed, static_cast<std::uint64_t>(k)), k, &certify_env,
+                                            &truth_env);
         Kept& out = kept[slot];
         const std::size_t stride = std::max<std::size_t>(1, r.states.size() / 400);
         for (std::size_t i = 0; i < r.states.size(); i += stride) out.positions.push_back(r.states[i].segment<3>(sc::kPos));
@@ -974,9 +975,11 @@ int run_closed_loop(const ClosedLoopArgs& a) {
                     {"avoid", sum.fallbacks[static_cast<int>(sc::FlightMode::Avoid)]},
                     {"hold", sum.fallbacks[static_cast<int>(sc::FlightMode::Hold)]}};
   j["runs_with_fallback"] = sum.runs_with_fallback;
+  j["fallbacks_unverified"] = sum.fallbacks_unverified;
   if (std::isfinite(sum.worst_fallback_clearance_m)) j["worst_fallback_clearance_m"] = sum.worst_fallback_clearance_m;
   else j["worst_fallback_clearance_m"] = nullptr;
   j["certification_failures"] = sum.certification_failures;
+  j["uncertified_cycles"] = sum.uncertified_cycles;
   j["replans_uncertified"] = sum.replans_uncertified;
   if (std::isfinite(sum.worst_clearance_m)) j["worst_obstacle_clearance_m"] = sum.worst_clearance_m;
   else j["worst_obstacle_clearance_m"] = nullptr;

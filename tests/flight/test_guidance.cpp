@@ -96,3 +96,50 @@ TEST(Guidance, APopUpObstacleIsNeverFlownInto) {
     EXPECT_FALSE(c5.certification_failed);
   }
 }
+
+TEST(Guidance, WhenNoFallbackIsVerifiedAContactFreePlanIsFlownOn) {
+  // 1 m/s along +x, 5 s before passing 0.3 m from a ball: the plan keeps the planner's 0.2 m but
+  // not the 0.6 m guidance certifies with, and at that speed no fallback keeps 0.6 m either (a
+  // burn moves the chaser 0.13 m sideways in 5 s). With a contact checker (no margin) the plan,
+  // contact-free, is flown on; without one, the fallback clear the longest.
+  Balls planned;
+  planned.margin_m = 0.2;
+  planned.add(Eigen::Vector3d(0.0, 1.3, 0.0), 1.0);
+  Balls certify = planned, contact = planned;
+  certify.margin_m = 0.6;
+  contact.margin_m = 0.0;
+  sc::RendezvousPlanner<Balls> planner;
+  ASSERT_EQ(planner.configure(sc::SpacecraftParams{}, sc::paper_goal(), planned, settings(1)), sbmpo::Status::Ok);
+  sbmpo::Result<sc::State, sc::Control> plan;
+  plan.status = sbmpo::Status::Solved;
+  sc::State x0 = flight_test::at_rest(Eigen::Vector3d(-5.0, 0.0, 0.0));
+  x0[sc::kVel] = 1.0;
+  for (int k = 0; k <= 4; ++k) {
+    sc::State x = x0;
+    x[sc::kPos] += 5.0 * k;
+    plan.states.push_back(x);
+    plan.times_s.push_back(5.0 * k);
+    if (k < 4) plan.controls.push_back(sc::Control::Zero());
+  }
+  for (const bool with_contact : {true, false}) {
+    SCOPED_TRACE(with_contact ? "with a contact checker" : "without");
+    sc::Replanner<Balls> rp(planner);
+    sc::Guidance<Balls, sc::FreeSpace> g(rp, guidance_options(true), sc::SpacecraftParams{}, &certify,
+                                         with_contact ? &contact : nullptr);
+    g.start(plan, 0.0);
+    const sc::CycleReport& c = g.cycle(0.0, x0);
+    EXPECT_TRUE(c.certification_failed);
+    EXPECT_FALSE(c.replan.solved);
+    EXPECT_FALSE(g.supervisor().choose_fallback(x0, Eigen::Vector3d(-1.0, 0.0, 0.0)).verified);
+    if (with_contact) {
+      EXPECT_TRUE(c.flying_uncertified);
+      EXPECT_FALSE(c.fallback_entered);
+      EXPECT_EQ(c.mode, sc::FlightMode::Nominal);
+    } else {
+      EXPECT_FALSE(c.flying_uncertified);
+      EXPECT_TRUE(c.fallback_entered);
+      EXPECT_FALSE(c.fallback.verified);
+      EXPECT_TRUE(sc::is_fallback(c.mode));
+    }
+  }
+}

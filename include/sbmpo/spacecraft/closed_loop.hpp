@@ -162,7 +162,8 @@ struct has_actuator_draws<A, std::void_t<decltype(ActuatorDraws(std::declval<con
 //! start `nominal_start` (flown open loop, and the first warm start closed loop), `vehicle` the
 //! real chaser (guidance's gains and limits; the delta-v's mass), `goal` the success region,
 //! `truth_checker` the success checker, `certify_checker` the checker guidance certifies plans
-//! and verifies fallbacks with (nullptr: the planner's). The models are reset here from the run
+//! and verifies fallbacks with (nullptr: the planner's), `contact_checker` its no-margin
+//! counterpart (optional; guidance.hpp says what for). The models are reset here from the run
 //! seed: the start dispersion from the run seed itself, the actuator and the navigation from
 //! their own streams (random.hpp). `replanner` is reused across runs (it holds no state between
 //! them).
@@ -171,7 +172,7 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
                         const typename Replanner<Checker, Dynamics>::ResultType& nominal, const State& nominal_start,
                         const SpacecraftParams& vehicle, const GoalRegion& goal, const TruthChecker& truth_checker, const ClosedLoopOptions& opt,
                         std::uint64_t seed, int index, Plant& plant, Actuator& actuator, Navigation& navigation,
-                        const Checker* certify_checker = nullptr) {
+                        const Checker* certify_checker = nullptr, const Checker* contact_checker = nullptr) {
   static_assert(check_plant<Plant>::value, "Plant interface (flight/plant.hpp): reset, advance, state, time_s");
   static_assert(check_actuator<Actuator>::value, "Actuator interface (flight/actuator.hpp): reset, apply");
   static_assert(check_navigation<Navigation>::value, "Navigation interface (flight/navigation.hpp): reset, estimate");
@@ -195,7 +196,7 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
   const double mass_kg = vehicle.mass_kg;
   if (replanner.planner().model() == nullptr) return out;  // an unconfigured planner: nothing to fly
 
-  Guidance<Checker, Dynamics> guidance(replanner, opt.guidance(), vehicle, certify_checker);
+  Guidance<Checker, Dynamics> guidance(replanner, opt.guidance(), vehicle, certify_checker, contact_checker);
   guidance.start(nominal, 0.0);
   const double t_cap = opt.max_time_factor * std::max(replanner.end_time_s(), 1.0);
 
@@ -226,6 +227,7 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
     ++out.cycles;
     out.saturated_cycles += c.saturated ? 1 : 0;
     out.certification_failures += c.certification_failed ? 1 : 0;
+    out.uncertified_cycles += c.flying_uncertified ? 1 : 0;
     const ReplanReport& r = c.replan;
     if (r.cause != ReplanCause::None) {
       if (r.initial) {
@@ -242,8 +244,10 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
     }
     if (c.fallback_entered) {
       ++out.fallbacks[static_cast<int>(c.fallback.mode)];
+      out.fallbacks_unverified += c.fallback.verified ? 0 : 1;
       if (opt.record_trajectory)
         out.fallback_events.push_back({t, c.fallback.mode, est.segment<3>(kPos), c.fallback.predicted_clearance_m,
+                                       c.fallback.verified, c.fallback.clear_for_s,
                                        c.certification_failed ? c.certificate.failed_at_s - t : -1.0});
     }
   };
@@ -310,12 +314,12 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
                         const SpacecraftParams& craft, const GoalRegion& goal, const ModelOptions& model_options,
                         const Dynamics& dynamics, const TruthChecker& truth_checker,
                         const ClosedLoopOptions& opt, std::uint64_t seed, int index = 0,
-                        const Checker* certify_checker = nullptr) {
+                        const Checker* certify_checker = nullptr, const Checker* contact_checker = nullptr) {
   ModelPlant<Dynamics> plant(craft, model_options, dynamics, opt.refinement);
   DispersedActuator actuator = opt.dispersions.actuator();
   WhiteNoiseNavigation navigation = opt.dispersions.navigation_model();
   return simulate_run(replanner, nominal, nominal_start, craft, goal, truth_checker, opt, seed, index, plant, actuator,
-                      navigation, certify_checker);
+                      navigation, certify_checker, contact_checker);
 }
 
 }  // namespace sbmpo::spacecraft

@@ -43,9 +43,10 @@ struct CampaignSummary {
   Spread replan_cycle_cpu_s, cycle_cpu_s;  //!< thread CPU time of guidance cycles with / without a replan
   int replans_unsolved = 0, replans_warm = 0, replans_total = 0, initial_plans_unsolved = 0;
   double worst_clearance_m = std::numeric_limits<double>::infinity();
-  int replans_uncertified = 0, certification_failures = 0;
+  int replans_uncertified = 0, certification_failures = 0, uncertified_cycles = 0;
   int fallbacks[kFlightModes] = {};  //!< fallbacks entered, by kind, over all runs
   int runs_with_fallback = 0;        //!< runs that entered at least one fallback
+  int fallbacks_unverified = 0;      //!< fallbacks entered with no candidate verified
   //! Lowest truth clearance while a fallback was flown, over all runs, m (+inf: none flown).
   double worst_fallback_clearance_m = std::numeric_limits<double>::infinity();
   double success_rate() const noexcept { return runs > 0 ? static_cast<double>(successes) / runs : 0.0; }
@@ -67,8 +68,10 @@ inline CampaignSummary summarize(const std::vector<RunOutcome>& runs) {
     s.worst_clearance_m = std::min(s.worst_clearance_m, r.min_clearance_m);
     s.replans_uncertified += r.replans_uncertified;
     s.certification_failures += r.certification_failures;
+    s.uncertified_cycles += r.uncertified_cycles;
     for (int k = 0; k < kFlightModes; ++k) s.fallbacks[k] += r.fallbacks[k];
     s.runs_with_fallback += r.fallbacks_total() > 0 ? 1 : 0;
+    s.fallbacks_unverified += r.fallbacks_unverified;
     s.worst_fallback_clearance_m = std::min(s.worst_fallback_clearance_m, r.fallback_min_clearance_m);
     dv.push_back(r.delta_v_mps);
     pe.push_back(r.final_errors.position_m);

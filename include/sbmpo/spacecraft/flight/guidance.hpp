@@ -14,7 +14,11 @@
 //!  2. Certify the plan being flown (supervise; not when one was just adopted). When it fails,
 //!     replan at once (unless a replan was already tried in this cycle); when that gives no
 //!     certified plan, enter the fallback the supervisor chooses (coast, avoid, hold). A replan
-//!     that fails therefore never leaves the vehicle flying a plan the checker rejected.
+//!     that fails therefore never leaves the vehicle flying a plan the checker rejected while
+//!     a verified fallback exists; when none does (every candidate predicted to break the
+//!     hazards within abort_horizon_s), a rejected plan whose prediction is still contact-free
+//!     (the optional `contact` checker: no margin) is flown on, flagged flying_uncertified,
+//!     rather than a fallback predicted to touch something.
 //!  3. While a fallback is flown, each failed retry re-verifies it from the new estimate and
 //!     chooses again when it no longer holds (an unverified one: always).
 //!  4. Command: about a plan, the tracking law (tracking.hpp) at the plan's reference and
@@ -73,6 +77,9 @@ struct CycleReport {
   bool plan_finished = false;              //!< a plan is flown and it has ended: arrived
   bool saturated = false;                  //!< the tracking law clipped an axis
   bool certification_failed = false;       //!< the plan flown until now was not certified
+  //! ... and is flown on all the same: no fallback could be verified and the plan's prediction
+  //! is contact-free (the `contact` checker) over the certification horizon.
+  bool flying_uncertified = false;
   Certificate certificate{};               //!< the certification of the plan flown (when checked)
   bool fallback_entered = false;           //!< a fallback was (re)chosen in this cycle
   FallbackChoice fallback{};               //!< ... that one
@@ -93,12 +100,14 @@ class Guidance {
   //! leaves the feedback that much authority about its plans. `certify` is the whole checker
   //! plans are certified with and fallbacks verified against (its hazards, hazards.hpp); nullptr:
   //! the planner's own. A certifying checker with smaller margins than the planner's leaves the
-  //! difference to the tracking errors. Checkers must stay in place while this object lives.
-  //! No allocation.
+  //! difference to the tracking errors. `contact` (optional) is the whole checker with no margin
+  //! at all: when no fallback can be verified, a rejected plan whose prediction is contact-free
+  //! over the horizon is flown on rather than an unverified fallback. Checkers must stay in place
+  //! while this object lives. No allocation.
   Guidance(ReplannerT& replanner, const GuidanceOptions& options, const SpacecraftParams& vehicle,
-           const Checker* certify = nullptr) noexcept
+           const Checker* certify = nullptr, const Checker* contact = nullptr) noexcept
       : rp_(&replanner), opt_(options), certify_(certify != nullptr ? certify : &model().checker()),
-        hazards_(hazards_of(*certify_)),
+        contact_(contact), hazards_(hazards_of(*certify_)),
         supervisor_(vehicle, model().options(), model().dynamics(), *certify_, hazards_,
                     TrackingController(vehicle, tracking_gains(vehicle, period_s(), options.tracking)), period_s(),
                     options.supervisor) {}
@@ -142,7 +151,17 @@ class Guidance {
           adopted = try_replan(t_s, estimate, ReplanCause::Certification);
           if (adopted) schedule_after(t_s);
         }
-        if (!adopted) enter_fallback(t_s, estimate);
+        if (!adopted) {
+          // No verified fallback either: a plan predicted contact-free is the better bet than
+          // a fallback predicted to touch something.
+          const FallbackChoice f = choose(estimate);
+          if (!f.verified && contact_ != nullptr &&
+              supervisor_.certify_against(*contact_, adopted_plan_view(*rp_), t_s, estimate).ok) {
+            rep.flying_uncertified = true;
+          } else {
+            enter_fallback(t_s, f);
+          }
+        }
       }
     } else if (is_fallback(mode_) && rep.replan.cause == ReplanCause::Retry && !adopted) {
       // Still falling back: does what is flown (the rest of the burn and the drift, or the hold)
@@ -155,7 +174,7 @@ class Guidance {
         const Eigen::Vector3d dir = burn_left > 0.0 ? fallback_.direction_T : Eigen::Vector3d::Zero();
         holds = supervisor_.predict(estimate, dir, burn_left).clear;
       }
-      if (!holds) enter_fallback(t_s, estimate);
+      if (!holds) enter_fallback(t_s, choose(estimate));
     }
     command(t_s, estimate, rep);
     return rep;
@@ -203,14 +222,18 @@ class Guidance {
     return true;
   }
 
-  void enter_fallback(double t_s, const State& est) noexcept {
+  FallbackChoice choose(const State& est) const noexcept {
     const Eigen::Vector3d axis = approach_axis_of(*certify_);
     Eigen::Vector3d retreat = axis;
     if (!(retreat.norm() > 0.0)) {
       const Eigen::Vector3d away = est.segment<3>(kPos) - rp_->planner().goal().position_m;
       retreat = away.norm() > 1e-9 ? Eigen::Vector3d(away.normalized()) : Eigen::Vector3d::Zero();
     }
-    fallback_ = supervisor_.choose_fallback(est, retreat);
+    return supervisor_.choose_fallback(est, retreat);
+  }
+
+  void enter_fallback(double t_s, const FallbackChoice& f) noexcept {
+    fallback_ = f;
     mode_ = fallback_.mode;
     burn_end_ = t_s + (mode_ == FlightMode::Avoid ? fallback_.burn_s : 0.0);
     station_ = false;
@@ -271,6 +294,7 @@ class Guidance {
   ReplannerT* rp_;
   GuidanceOptions opt_;
   const Checker* certify_;
+  const Checker* contact_;
   Hazards hazards_;
   Supervisor supervisor_;
   FlightMode mode_ = FlightMode::Nominal;

@@ -28,7 +28,9 @@ struct FallbackEvent {
   double time_s = 0.0;
   FlightMode mode = FlightMode::Hold;                      //!< Coast, Avoid or Hold
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();    //!< the estimate's, target frame
-  double predicted_clearance_m = 0.0;                      //!< FallbackChoice's (NaN for Hold)
+  double predicted_clearance_m = 0.0;                      //!< FallbackChoice's
+  bool verified = true;                                    //!< FallbackChoice's: clear for the horizon
+  double clear_for_s = 0.0;                                //!< FallbackChoice's
   //! How far ahead the plan given up was predicted to break the checker, s (-1: no plan was
   //! given up, e.g. a fallback chosen again while one was flown).
   double violation_ahead_s = -1.0;
@@ -59,7 +61,9 @@ struct RunOutcome {
   double initial_plan_latency_s = 0.0;
   int replans_uncertified = 0;   //!< in-flight replans solved but not certified (not flown)
   int certification_failures = 0;  //!< cycles whose plan being flown was not certified
+  int uncertified_cycles = 0;      //!< of those, cycles it was flown on (no fallback verified, contact-free)
   int fallbacks[kFlightModes] = {};  //!< fallbacks entered, by kind (Coast, Avoid, Hold)
+  int fallbacks_unverified = 0;      //!< of those, how many no candidate was verified for (the longest-clear)
   double fallback_time_s = 0.0;  //!< time flown in a fallback
   //! Lowest truth obstacle clearance while a fallback was flown, m (+inf: none flown).
   double fallback_min_clearance_m = std::numeric_limits<double>::infinity();

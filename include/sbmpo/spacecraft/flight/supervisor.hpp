@@ -117,6 +117,11 @@ class SafetySupervisor {
 
   //! Certify flying `plan` from the estimate `x` at flight time `t_s` (file comment).
   Certificate certify(const PlanView& plan, double t_s, const State& x) const noexcept {
+    return certify_against(*checker_, plan, t_s, x);
+  }
+  //! The same prediction checked against `checker` (a contact-only one, say).
+  template <class C>
+  Certificate certify_against(const C& checker, const PlanView& plan, double t_s, const State& x) const noexcept {
     Certificate c;
     c.until_s = t_s;
     if (plan.segments <= 0) {
@@ -143,7 +148,7 @@ class SafetySupervisor {
       const Control& u_ff = plan.controls[i];
       const Control u = period_s_ > 0.0 ? controller_.command(xs, ref, u_ff, nullptr, thrust_mask(xs)) : u_ff;
       const State xn = model_.step(xs, u, dt);
-      if (!xn.allFinite() || !detail::flight::edge_ok(*checker_, xs, u, xn, dt) || !checker_->state_valid(xn)) {
+      if (!xn.allFinite() || !detail::flight::edge_ok(checker, xs, u, xn, dt) || !checker.state_valid(xn)) {
         c.failed_at_s = tc;
         c.failed_state = xn;
         return c;
