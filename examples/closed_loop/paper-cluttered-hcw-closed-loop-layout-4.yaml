@@ -38,7 +38,7 @@ closed_loop:                              # sbmpo-plan THIS.yaml --closed-loop -
     start_velocity_mps: 0.005
     start_attitude_deg: 1.0
     start_angular_velocity_deg_s: 0.05
-    navigation_position_m: 0.05           # estimate error at each replan
+    navigation_position_m: 0.05           # estimate error, drawn at every control step
     navigation_velocity_mps: 0.0005
     navigation_attitude_deg: 0.1
     navigation_angular_velocity_deg_s: 0.005
