@@ -37,7 +37,12 @@ inline std::string hex64(std::uint64_t v) {
   return buf;
 }
 
-inline constexpr const char* kRunHeaderExtra = ",cmd_ux,cmd_uy,cmd_uz,cmd_taux,cmd_tauy,cmd_tauz";
+//! After the trajectory CSV's columns (the APPLIED controls in ux..tauz, what the truth was
+//! integrated with): the commanded controls, the guidance mode the row was flown in (nominal,
+//! replan, coast, avoid, hold) and the navigation estimate guidance flew it from.
+inline constexpr const char* kRunHeaderExtra =
+    ",cmd_ux,cmd_uy,cmd_uz,cmd_taux,cmd_tauy,cmd_tauz,mode,est_x,est_y,est_z,est_vx,est_vy,est_vz,est_qw,est_qx,est_qy,"
+    "est_qz,est_wx,est_wy,est_wz";
 
 inline std::string run_csv_text(const spacecraft::RunOutcome& r) {
   std::string text = std::string(kTrajectoryHeader) + kRunHeaderExtra + "\n";
@@ -46,6 +51,8 @@ inline std::string run_csv_text(const spacecraft::RunOutcome& r) {
     for (int k = 0; k < 13; ++k) text += ',' + g17(r.states[i][k]);
     for (int k = 0; k < 6; ++k) text += ',' + g17(r.applied[i][k]);
     for (int k = 0; k < 6; ++k) text += ',' + g17(r.commanded[i][k]);
+    text += std::string(",") + (i < r.modes.size() ? spacecraft::to_string(r.modes[i]) : "");
+    for (int k = 0; k < 13; ++k) text += ',' + (i < r.estimates.size() ? g17(r.estimates[i][k]) : std::string());
     text += '\n';
   }
   return text;
@@ -56,7 +63,8 @@ inline constexpr const char* kRunsHeader =
     "final_position_error_m,final_velocity_error_mps,final_attitude_error_deg,final_angular_velocity_error_deg_s,"
     "replans,replans_unsolved,replan_latency_median_s,replan_latency_max_s,initial_plan_latency_s,min_clearance_m,"
     "thrust_scale_x,thrust_scale_y,thrust_scale_z,misalignment_deg,torque_scale_x,torque_scale_y,torque_scale_z,"
-    "run_file_fnv1a64\n";
+    "fallbacks_coast,fallbacks_avoid,fallbacks_hold,fallback_time_s,fallback_min_clearance_m,certification_failures,"
+    "replans_uncertified,run_file_fnv1a64\n";
 
 //! `run_file_digest`: fnv1a64 of the run's run-NNN.csv text.
 inline std::string runs_csv_row(const spacecraft::RunOutcome& r, std::uint64_t run_file_digest) {
@@ -77,6 +85,11 @@ inline std::string runs_csv_row(const spacecraft::RunOutcome& r, std::uint64_t r
   for (int k = 0; k < 3; ++k) row += ',' + g(r.draws.thrust_scale[k]);
   row += ',' + g(mis);
   for (int k = 0; k < 3; ++k) row += ',' + g(r.draws.torque_scale[k]);
+  for (const spacecraft::FlightMode m :
+       {spacecraft::FlightMode::Coast, spacecraft::FlightMode::Avoid, spacecraft::FlightMode::Hold})
+    row += ',' + std::to_string(r.fallbacks[static_cast<int>(m)]);
+  row += ',' + g(r.fallback_time_s) + ',' + g(r.fallback_min_clearance_m) + ',' + std::to_string(r.certification_failures) +
+         ',' + std::to_string(r.replans_uncertified);
   return row + ',' + hex64(run_file_digest) + '\n';
 }
 

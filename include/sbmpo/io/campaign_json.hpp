@@ -58,6 +58,12 @@ inline Json campaign_json(const CampaignInfo& info, const ClosedLoopSettings& cl
   if (info.shard_n > 1) j["shard"] = std::to_string(info.shard_k) + "/" + std::to_string(info.shard_n);
   j["replan_every_s"] = cl.replan_every_s;
   j["replan_budget_s"] = cl.replan_budget_s;
+  j["replan_budget_expansions"] = cl.replan_budget_expansions;
+  j["replan_budget"] = cl.replan_budget_expansions > 0 ? "expansions" : "wall_clock";  // which one the replans used
+  j["control_rate_hz"] = cl.control_rate_hz;
+  j["thrust_reserve"] = cl.thrust_reserve;
+  j["abort_horizon_s"] = cl.abort_horizon_s;
+  j["certify_clearance_fraction"] = cl.certify_clearance_fraction;
   j["replan_goal_scale"] = cl.replan_goal_scale;
   j["replan_improve_iterations"] = cl.replan_improve_iterations;
   const auto& d = cl.dispersions;
@@ -107,7 +113,21 @@ inline Json campaign_json(const CampaignInfo& info, const ClosedLoopSettings& cl
     j["initial_plan_latency_s"] = spread_json(sum.initial_plan_latency_s, 1.0, true, sum.initial_plans > 0);
     j["initial_plans_unsolved"] = sum.initial_plans_unsolved;
   }
+  j["replan_expansions"] = spread_json(sum.replan_expansions, 1.0, true, sum.replans_total > 0);
+  // thread CPU time of the guidance cycles, free of the preemption the wall clock counts
+  j["replan_cycle_cpu_s"] = spread_json(sum.replan_cycle_cpu_s, 1.0, true, sum.replans_total > 0);
+  j["cycle_cpu_s"] = spread_json(sum.cycle_cpu_s, 1.0, true);
   j["duration_s"] = spread_json(sum.duration_s, 1.0, false);
+  j["fallbacks"] = {{"coast", sum.fallbacks[static_cast<int>(spacecraft::FlightMode::Coast)]},
+                    {"avoid", sum.fallbacks[static_cast<int>(spacecraft::FlightMode::Avoid)]},
+                    {"hold", sum.fallbacks[static_cast<int>(spacecraft::FlightMode::Hold)]}};
+  j["runs_with_fallback"] = sum.runs_with_fallback;
+  j["fallbacks_unverified"] = sum.fallbacks_unverified;
+  if (std::isfinite(sum.worst_fallback_clearance_m)) j["worst_fallback_clearance_m"] = sum.worst_fallback_clearance_m;
+  else j["worst_fallback_clearance_m"] = nullptr;
+  j["certification_failures"] = sum.certification_failures;
+  j["uncertified_cycles"] = sum.uncertified_cycles;
+  j["replans_uncertified"] = sum.replans_uncertified;
   if (std::isfinite(sum.worst_clearance_m)) j["worst_obstacle_clearance_m"] = sum.worst_clearance_m;
   else j["worst_obstacle_clearance_m"] = nullptr;
   j["wall_time_s"] = info.wall_time_s;

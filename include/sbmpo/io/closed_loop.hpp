@@ -16,7 +16,12 @@ struct ClosedLoopSettings {
   int runs = 100;                 //!< Monte Carlo runs
   std::uint64_t seed = 1;         //!< seed of the dispersions
   double replan_every_s = 60.0;   //!< replanning period along the flown trajectory, s
-  double replan_budget_s = 0.05;  //!< wall-clock budget of one replan, s (the latency bound)
+  double replan_budget_s = 0.05;  //!< wall-clock budget of one replan, s (when replan_budget_expansions is 0)
+  //! Work budget of one in-flight replan: at most this many expansions, no clock (the plan is
+  //! then a function of the seed, and a campaign bit-identical for any --jobs, load or shard).
+  //! 0: the wall-clock replan_budget_s instead (the flight setting; results then depend on the
+  //! machine's speed and load).
+  int replan_budget_expansions = 80;
   //! The replans aim at the goal tolerances times this (0, 1]: a guidance margin, so that the
   //! open-loop stretch after the last replan ends inside the full tolerance. Success is judged
   //! on the full tolerance.
@@ -24,6 +29,19 @@ struct ClosedLoopSettings {
   //! Improving expansions of each in-flight replan after its first incumbent (the warm start),
   //! in place of planner.improve_iterations: a replan has a latency budget, the first plan not.
   int replan_improve_iterations = 400;
+  //! Tracking control between replans (spacecraft/flight/tracking.hpp), Hz; 0: the plan's
+  //! controls as they are over each segment.
+  double control_rate_hz = 1.0;
+  //! Fraction of the thrust box the in-flight replans leave to the tracking feedback: they plan
+  //! with (1 - thrust_reserve) times the chaser's max_thrust_N (the nominal plan with all of it).
+  double thrust_reserve = 0.1;
+  //! A fallback (coast, avoidance burn) is verified clear of the obstacles and keep-out zones
+  //! for this long, s (spacecraft/flight/supervisor.hpp).
+  double abort_horizon_s = 600.0;
+  //! The supervisor certifies plans and verifies fallbacks keeping this fraction of
+  //! planner.clearance_m from the obstacles, in [0, 1]: the rest of the planning margin absorbs
+  //! the tracking errors (1: the planner's own margin; success asks for no contact at all).
+  double certify_clearance_fraction = 0.5;
   struct Dispersions {
     double start_position_m = 0.0;               //!< target frame
     double start_velocity_mps = 0.0;             //!< target frame
@@ -43,8 +61,13 @@ struct ClosedLoopSettings {
     if (runs < 1 || runs > 1000000) return "runs";
     if (!(replan_every_s > 0.0) || !(replan_every_s <= 1e5)) return "replan_every_s";
     if (!(replan_budget_s > 0.0) || !(replan_budget_s <= 1e3)) return "replan_budget_s";
+    if (replan_budget_expansions < 0 || replan_budget_expansions > 100000000) return "replan_budget_expansions";
     if (!(replan_goal_scale > 0.0) || !(replan_goal_scale <= 1.0)) return "replan_goal_scale";
     if (replan_improve_iterations < 0) return "replan_improve_iterations";
+    if (!(control_rate_hz >= 0.0) || !(control_rate_hz <= 100.0)) return "control_rate_hz";
+    if (!(thrust_reserve >= 0.0) || !(thrust_reserve <= 0.5)) return "thrust_reserve";
+    if (!(abort_horizon_s > 0.0) || !(abort_horizon_s <= 1e5)) return "abort_horizon_s";
+    if (!(certify_clearance_fraction >= 0.0) || !(certify_clearance_fraction <= 1.0)) return "certify_clearance_fraction";
     const Dispersions& d = dispersions;
     struct Item {
       double v, max;
@@ -74,6 +97,11 @@ struct ClosedLoopSettings {
     if (key == "replan_every_s") return 1e5;
     if (key == "replan_budget_s") return 1e3;
     if (key == "replan_goal_scale") return 1.0;
+    if (key == "replan_budget_expansions") return 1e8;
+    if (key == "control_rate_hz") return 100.0;
+    if (key == "thrust_reserve") return 0.5;
+    if (key == "abort_horizon_s") return 1e5;
+    if (key == "certify_clearance_fraction") return 1.0;
     if (key.find("position_m") != std::string::npos) return 1e7;
     if (key.find("velocity_mps") != std::string::npos) return 1e3;
     if (key.find("angular_velocity_deg_s") != std::string::npos) return 360.0;

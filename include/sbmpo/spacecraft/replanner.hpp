@@ -84,6 +84,16 @@ class Replanner {
   //! x_now; its times restart at 0 (plan_time_offset_s() gives the old clock's t_now). When the
   //! new plan is not solved, the old one stays adopted and is returned by control_at().
   const ResultType& replan(const State& x_now, double t_now_s, double budget_s) noexcept {
+    const ResultType& r = propose(x_now, t_now_s, budget_s);
+    if (r.solved()) (void)accept(r, t_now_s);
+    else last_adopted_ = false;
+    return r;
+  }
+
+  //! replan() without adopting anything: the warm-started plan from x_now at t_now_s, for the
+  //! caller to check before accept() (flight/guidance.hpp certifies it first). The adopted plan
+  //! stays as it was.
+  const ResultType& propose(const State& x_now, double t_now_s, double budget_s) noexcept {
     // The remainder of the adopted plan from t_now: the segment under way, shortened, then the
     // rest as it was.
     const double t_rel = t_now_s - t_offset_s_;
@@ -98,13 +108,18 @@ class Replanner {
       ++n;
     }
     if (budget_s > 0.0) planner_->set_time_budget_s(budget_s);
-    const ResultType& r = planner_->plan_warm(x_now, warm_u_.data(), warm_dt_.data(), n);
-    last_adopted_ = r.solved() && fits(r);
-    if (last_adopted_) {
-      (void)adopt(r);  // fits: cannot fail
-      t_offset_s_ = t_now_s;
-    }
-    return r;
+    return planner_->plan_warm(x_now, warm_u_.data(), warm_dt_.data(), n);
+  }
+
+  //! Adopt `r`, a plan from the state at t_now_s, as the plan being flown (its t = 0 at
+  //! t_now_s on the plan clock; no allocation). A plan that does not fit the reserved capacity is
+  //! never adopted in part: the old plan stays and false is returned.
+  bool accept(const ResultType& r, double t_now_s) noexcept {
+    last_adopted_ = fits(r);
+    if (!last_adopted_) return false;
+    (void)adopt(r);  // fits: cannot fail
+    t_offset_s_ = t_now_s;
+    return true;
   }
 
   //! The control the adopted plan holds at `t_s` (plan clock), and whether the plan still has
