@@ -14,6 +14,7 @@
 #include "sbmpo/spacecraft/dynamics/cw.hpp"
 #include "sbmpo/spacecraft/dynamics/free_space.hpp"
 #include "sbmpo/spacecraft/dynamics/hcw.hpp"
+#include "orbit_test_util.hpp"
 
 namespace sc = sbmpo::spacecraft;
 namespace cw = sbmpo::spacecraft::cw;
@@ -61,28 +62,7 @@ TranslationState random_state(std::mt19937_64& rng, double r_m, double v_mps) {
   return x;
 }
 
-// Hcw under another type name: it meets the policy interface but takes cw.hpp's generic
-// (quadrature) path, so the closed forms can be checked against it.
-struct WrappedHcw {
-  static constexpr const char* kName = "wrapped_hcw";
-  static constexpr bool kRotatingFrame = true;
-  sc::Hcw h;
-  const char* validate() const noexcept { return h.validate(); }
-  Eigen::Vector3d frame_rate_T_radps() const noexcept { return h.frame_rate_T_radps(); }
-  Eigen::Vector3d natural_acceleration_mps2(const Eigen::Vector3d& r,
-                                            const Eigen::Vector3d& v) const noexcept {
-    return h.natural_acceleration_mps2(r, v);
-  }
-  Eigen::Vector3d natural_torque_Nm(const Eigen::Vector3d& r, const Eigen::Vector4d& q,
-                                    const Eigen::Matrix3d& j) const noexcept {
-    return h.natural_torque_Nm(r, q, j);
-  }
-  TranslationMatrix transition(double t) const noexcept { return h.transition(t); }
-  double natural_acceleration_bound_mps2(double r, double v) const noexcept {
-    return h.natural_acceleration_bound_mps2(r, v);
-  }
-};
-static_assert(sc::check_dynamics<WrappedHcw>::value, "WrappedHcw is a policy");
+using otu::WrappedHcw;  // Hcw through cw.hpp's generic (quadrature) path (orbit_test_util.hpp)
 
 double rel(const TranslationState& a, const TranslationState& b) { return (a - b).norm() / b.norm(); }
 

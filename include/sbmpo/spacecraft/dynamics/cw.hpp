@@ -14,8 +14,9 @@
 //!     minimum-energy piecewise-constant acceleration sequence that lands exactly under the ZOH
 //!     model.
 //!
-//! Hcw and FreeSpace use closed forms; any other policy of dynamics.hpp goes through its
-//! transition() and composite Gauss-Legendre quadrature. Everything is fixed-size Eigen,
+//! A policy with a closed-form forced response (forcing_matrix(), dynamics/traits.hpp: Hcw and
+//! FreeSpace) uses it; any other goes through its transition() and composite Gauss-Legendre
+//! quadrature. Everything is fixed-size Eigen,
 //! noexcept and allocation-free; sequences are written to buffers the caller owns.
 //! Accelerations here are in T; the body thrust that produces a is m R(q)ᵀ a.
 
@@ -30,52 +31,12 @@
 #include "sbmpo/spacecraft/dynamics/dynamics.hpp"
 #include "sbmpo/spacecraft/dynamics/free_space.hpp"
 #include "sbmpo/spacecraft/dynamics/hcw.hpp"
+#include "sbmpo/spacecraft/dynamics/traits.hpp"
 
 namespace sbmpo::spacecraft::cw {
 
 //! 6x3 matrix from a target-frame acceleration (m/s²) to a translational state.
 using ForcingMatrix = Eigen::Matrix<double, 6, 3>;
-
-// ---- Γ(t) ---------------------------------------------------------------------------------------
-
-//! Γ(t) for HCW, the integral of the velocity columns of Φ (hcw.hpp) from 0 to t. With θ = n t,
-//! s = sin θ, c = cos θ (columns a_x, a_y, a_z):
-//!   x : (1 − c)/n²,         2(θ − s)/n²,                 0
-//!   y : −2(θ − s)/n²,       (4(1 − c) − 3θ²/2)/n²,       0
-//!   z : 0,                  0,                           (1 − c)/n²
-//!   ẋ : s/n,                2(1 − c)/n,                  0
-//!   ẏ : −2(1 − c)/n,        (4s − 3θ)/n,                 0
-//!   ż : 0,                  0,                           s/n
-//! 4(1 − c) − 3θ²/2 is evaluated as θ²/2 − 4(θ²/2 − (1 − c)) to keep its digits for small θ.
-inline ForcingMatrix forcing_matrix(const Hcw& d, double t_s) noexcept {
-  const double n = d.mean_motion_radps;
-  const double th = n * t_s;
-  const double s = std::sin(th);
-  const double omc = detail::cw_series::one_minus_cos(th);
-  const double tms = detail::cw_series::theta_minus_sin(th);
-  const double hc = detail::cw_series::half_theta2_minus_one_minus_cos(th);
-  const double in = 1.0 / n, in2 = in * in;
-  ForcingMatrix g = ForcingMatrix::Zero();
-  g(0, 0) = omc * in2;
-  g(0, 1) = 2.0 * tms * in2;
-  g(1, 0) = -2.0 * tms * in2;
-  g(1, 1) = (0.5 * th * th - 4.0 * hc) * in2;
-  g(2, 2) = omc * in2;
-  g(3, 0) = s * in;
-  g(3, 1) = 2.0 * omc * in;
-  g(4, 0) = -2.0 * omc * in;
-  g(4, 1) = (4.0 * s - 3.0 * th) * in;
-  g(5, 2) = s * in;
-  return g;
-}
-
-//! Γ(t) in free space: [t²/2 I; t I].
-inline ForcingMatrix forcing_matrix(const FreeSpace&, double t_s) noexcept {
-  ForcingMatrix g = ForcingMatrix::Zero();
-  g.topRows<3>().diagonal().setConstant(0.5 * t_s * t_s);
-  g.bottomRows<3>().diagonal().setConstant(t_s);
-  return g;
-}
 
 namespace detail {
 //! The 5-point Gauss-Legendre rule on [-1, 1] (exact for polynomials of degree 9).
@@ -114,15 +75,20 @@ Mat integrate(const F& f, double t_s, int panels) noexcept {
 }
 }  // namespace detail
 
-//! Γ(t) for any other policy: composite 5-point Gauss-Legendre quadrature of Φ(τ) B, τ in
-//! [0, t] (error of order (t/panels)^10 for analytic Φ). Hcw and FreeSpace take the overloads
-//! above (closed forms).
+//! Γ(t) = ∫₀ᵗ Φ(τ) B dτ: the policy's own closed form when it has one (forcing_matrix(),
+//! dynamics/traits.hpp: Hcw and FreeSpace), else composite 5-point Gauss-Legendre quadrature of
+//! Φ(τ) B over [0, t] (error of order (t/panels)^10 for analytic Φ).
 template <class Dynamics>
 ForcingMatrix forcing_matrix(const Dynamics& d, double t_s, int panels = 8) noexcept {
   static_assert(check_dynamics<Dynamics>::value, "Dynamics interface check (dynamics.hpp)");
-  return detail::integrate<ForcingMatrix>(
-      [&d](double tau) noexcept { return ForcingMatrix(d.transition(tau).template rightCols<3>()); },
-      t_s, panels);
+  if constexpr (kClosedFormTranslation<Dynamics>) {
+    (void)panels;
+    return d.forcing_matrix(t_s);
+  } else {
+    return detail::integrate<ForcingMatrix>(
+        [&d](double tau) noexcept { return ForcingMatrix(d.transition(tau).template rightCols<3>()); },
+        t_s, panels);
+  }
 }
 
 //! x(t) = Φ(t) x0 + Γ(t) a: the exact response to a target-frame acceleration `a_T_mps2` held

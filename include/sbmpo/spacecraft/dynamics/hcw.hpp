@@ -183,6 +183,77 @@ struct Hcw {
     const double n = mean_motion_radps;
     return 3.0 * n * n * std::fabs(range_m) + 2.0 * n * std::fabs(speed_mps);
   }
+
+  // ---- optional members read by the guidance (dynamics/traits.hpp) ----------------------------
+
+  //! Γ(t), the integral of the velocity columns of Φ from 0 to t: x(t) = Φ(t) x0 + Γ(t) a for
+  //! a constant target-frame acceleration a (exact). With θ = n t, s = sin θ, c = cos θ
+  //! (columns a_x, a_y, a_z):
+  //!   x : (1 − c)/n²,         2(θ − s)/n²,                 0
+  //!   y : −2(θ − s)/n²,       (4(1 − c) − 3θ²/2)/n²,       0
+  //!   z : 0,                  0,                           (1 − c)/n²
+  //!   ẋ : s/n,                2(1 − c)/n,                  0
+  //!   ẏ : −2(1 − c)/n,        (4s − 3θ)/n,                 0
+  //!   ż : 0,                  0,                           s/n
+  //! 4(1 − c) − 3θ²/2 is evaluated as θ²/2 − 4(θ²/2 − (1 − c)) to keep its digits for small θ.
+  Eigen::Matrix<double, 6, 3> forcing_matrix(double t_s) const noexcept {
+    const double n = mean_motion_radps;
+    const double th = n * t_s;
+    const double s = std::sin(th);
+    const double omc = detail::cw_series::one_minus_cos(th);
+    const double tms = detail::cw_series::theta_minus_sin(th);
+    const double hc = detail::cw_series::half_theta2_minus_one_minus_cos(th);
+    const double in = 1.0 / n, in2 = in * in;
+    Eigen::Matrix<double, 6, 3> g = Eigen::Matrix<double, 6, 3>::Zero();
+    g(0, 0) = omc * in2;
+    g(0, 1) = 2.0 * tms * in2;
+    g(1, 0) = -2.0 * tms * in2;
+    g(1, 1) = (0.5 * th * th - 4.0 * hc) * in2;
+    g(2, 2) = omc * in2;
+    g(3, 0) = s * in;
+    g(3, 1) = 2.0 * omc * in;
+    g(4, 0) = -2.0 * omc * in;
+    g(4, 1) = (4.0 * s - 3.0 * th) * in;
+    g(5, 2) = s * in;
+    return g;
+  }
+
+  //! Bound on the gravity-gradient torque, N m: |3n² r̂ × J r̂| <= 3n² (λmax − λmin)/2 (the
+  //! cross product only sees J − ((λmax + λmin)/2) I); 0 when `gravity_gradient` is off.
+  double natural_torque_bound_Nm(double inertia_spread_kgm2) const noexcept {
+    const double n = mean_motion_radps;
+    return gravity_gradient ? 1.5 * n * n * std::fabs(inertia_spread_kgm2) : 0.0;
+  }
+
+  //! An admissible delta-v lower bound (m/s) for any transfer from x to x_goal, whatever its
+  //! duration. Free drift keeps three quantities constant that thrust changes at a bounded rate
+  //! (from HCW 1-3, a = the thrust acceleration in T):
+  //!   x_c = 4x + 2ẏ/n          (radial offset of the drift centre)  x_c' = (2/n) a_y
+  //!   p   = (3x + 2ẏ/n, ẋ/n)   (in-plane ellipse, turns at n)    |p|' <= (2/n) |a_xy|
+  //!   A_z = sqrt(n² z² + ż²)  (out-of-plane amplitude × n)      A_z' <= |a_z|
+  //! so the in-plane and out-of-plane delta-v are at least D_xy = (n/2) max(|Δx_c|, |Δ|p||) and
+  //! D_z = |ΔA_z|, and by Minkowski's inequality the total is at least sqrt(D_xy² + D_z²).
+  //! As n -> 0 it tends to sqrt(ẋ²/4 + ẏ² + ż²), below the free-space |Δv| (the price of
+  //! allowing arbitrarily long drifts).
+  double delta_v_lower_bound_mps(const TranslationState& x,
+                                 const TranslationState& x_goal) const noexcept {
+    double xc, p, az, gxc, gp, gaz;
+    drift_invariants(x, xc, p, az);
+    drift_invariants(x_goal, gxc, gp, gaz);
+    const double dxy = 0.5 * mean_motion_radps * std::fmax(std::fabs(gxc - xc), std::fabs(gp - p));
+    const double dz = gaz - az;
+    return std::sqrt(dxy * dxy + dz * dz);
+  }
+  //! The drift invariants of delta_v_lower_bound_mps(): x_c (m), |p| (m), A_z (m/s).
+  void drift_invariants(const TranslationState& x, double& xc, double& p, double& az) const noexcept {
+    const double n = mean_motion_radps;
+    const double rx = x[0], rz = x[2];
+    const double vx = x[3], vy = x[4], vz = x[5];
+    xc = 4.0 * rx + 2.0 * vy / n;
+    const double p1 = 3.0 * rx + 2.0 * vy / n, p2 = vx / n;
+    p = std::sqrt(p1 * p1 + p2 * p2);
+    az = std::sqrt(n * n * rz * rz + vz * vz);
+  }
 };
 
 static_assert(check_dynamics<Hcw>::value, "Hcw meets the dynamics interface");

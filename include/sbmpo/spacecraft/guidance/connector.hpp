@@ -111,6 +111,7 @@
 #include "sbmpo/spacecraft/dynamics/dynamics.hpp"
 #include "sbmpo/spacecraft/dynamics/free_space.hpp"
 #include "sbmpo/spacecraft/dynamics/model.hpp"
+#include "sbmpo/spacecraft/dynamics/traits.hpp"
 #include "sbmpo/spacecraft/goal.hpp"
 #include "sbmpo/spacecraft/guidance/detail/axis_profiles.hpp"
 #include "sbmpo/spacecraft/guidance/detail/zoh_transfer.hpp"
@@ -316,8 +317,9 @@ class RendezvousConnector {
   Quat quat() const noexcept { return x_.segment<4>(kQuat); }
   Vec3 omega() const noexcept { return x_.segment<3>(kOmega); }
   const Dynamics& dyn() const noexcept { return model_.dynamics(); }
+  //! The natural acceleration the model adds (model.hpp: only under a rotating frame).
   Vec3 natural_accel(const Vec3& r, const Vec3& v) const noexcept {
-    if constexpr (std::is_same<Dynamics, FreeSpace>::value) {
+    if constexpr (!Dynamics::kRotatingFrame) {
       (void)r;
       (void)v;
       return Vec3::Zero();
@@ -366,10 +368,16 @@ class RendezvousConnector {
     const Vec3 w0 = omega();
     const Vec3 w_mid = 0.5 * (w0 + w_target);
     Vec3 tau = inverse_dynamics(w_mid, q_mid, (w_target - w0) / h, pos());
+    if constexpr (Dynamics::kRotatingFrame) tau += tau_carry_;
     Control c = Control::Zero();
     c.segment<3>(kThrust) = clamp_box(thrust_B, thrust_box_N());
     State next;
-    const double tol = 1e-15 + 1e-13 * w_target.norm();
+    // Rate tolerance at the segment's end. Under a rotating frame the mid-point feed-forward
+    // misses by ~1e-8 relative (the frame-rate terms turn with the body within the segment) and
+    // each Newton step gains only ~1/(n h): 1e-8 relative there (a rate error below 1e-9 rad/s
+    // per segment, which the next segment removes), 1e-13 otherwise.
+    const double tol = 1e-15 + (Dynamics::kRotatingFrame ? 1e-8 : 1e-13) * w_target.norm();
+    const Vec3 tau_first = tau;
     for (int it = 0; it < 4; ++it) {
       c.segment<3>(kTorque) = clamp_box(tau, torque_box_Nm());
       if (!model_.propagate(x_, c, h, next)) return fail(ConnectStatus::ModelRejected);
@@ -377,7 +385,54 @@ class RendezvousConnector {
       if (!(err.norm() > tol)) break;
       tau += mul(J_, err) / h;
     }
+    // What the Newton steps added changes little from one segment of a rotation to the next
+    // (the frame-rate coupling turns slowly): the next segment starts from it.
+    if constexpr (Dynamics::kRotatingFrame) tau_carry_ += tau - tau_first;
     return append(c, h, next);
+  }
+  //! A segment at the held attitude q (rate brought to, and kept at, zero). Under a rotating
+  //! frame whose translation has a closed form (dynamics/traits.hpp) it is flown in closed form
+  //! (emit_held_closed_form); otherwise through the model.
+  bool emit_held(const Vec3& thrust_B, const Quat& q, double h) noexcept {
+    if constexpr (Dynamics::kRotatingFrame && kClosedFormTranslation<Dynamics>) {
+      const int r = emit_held_closed_form(thrust_B, q, h);
+      if (r >= 0) return r == 1;
+    }
+    return emit_tracked(thrust_B, Vec3::Zero(), q, h);
+  }
+  //! The held segment in closed form: the torque is the inverse dynamics that keeps the body at
+  //! rest in T (and removes the start's residual rate, ~1e-12 rad/s after a tracked rotation);
+  //! the attitude stays, the rate ends at zero, and [r; v] goes through Φ(h), Γ(h) with the
+  //! constant a = R(q) u / m, exactly what the model's equations give for a body at rest
+  //! (the planner's RK4 replay agrees to its truncation, ~1e-11 relative). 1: emitted; 0:
+  //! failed (status set); -1: not applicable (the torque does not fit the box: fly it).
+  int emit_held_closed_form(const Vec3& thrust_B, const Quat& q, double h) noexcept {
+    if (!(h > 0.0) || !std::isfinite(h) || n_ >= cap_) {
+      fail(ConnectStatus::ExceedsCapacity);
+      return 0;
+    }
+    const Vec3 w0 = omega();
+    const Vec3 tau = inverse_dynamics(0.5 * w0, q, -w0 / h, pos());
+    const Vec3 lim = torque_box_Nm();
+    for (int i = 0; i < 3; ++i)
+      if (!(std::fabs(tau[i]) <= lim[i])) return -1;
+    Control c = Control::Zero();
+    c.segment<3>(kThrust) = clamp_box(thrust_B, thrust_box_N());
+    c.segment<3>(kTorque) = tau;
+    if (!(h == held_zoh_.step_s)) held_zoh_ = cw::zoh(dyn(), h);
+    const Vec3 a = mul(rotation_matrix(q), c.segment<3>(kThrust)) / mass_kg_;
+    State next = x_;
+    for (int i = 0; i < 6; ++i) {
+      double v = 0.0;
+      for (int j = 0; j < 6; ++j) v += held_zoh_.ad(i, j) * x_[j];
+      next[i] = v + (held_zoh_.bd(i, 0) * a[0] + held_zoh_.bd(i, 1) * a[1] + held_zoh_.bd(i, 2) * a[2]);
+    }
+    next.segment<3>(kOmega).setZero();
+    if (!next.allFinite()) {
+      fail(ConnectStatus::ModelRejected);
+      return 0;
+    }
+    return append(c, h, next) ? 1 : 0;
   }
   static Vec3 clamp_box(const Vec3& v, const Vec3& lim) noexcept {
     Vec3 o;
@@ -451,6 +506,7 @@ class RendezvousConnector {
   bool track_rotation(const Vec3& e, double s0, const double* sdot, const double* dur, int arcs,
                       bool thrust) noexcept {
     const Quat q0 = quat();
+    tau_carry_.setZero();
     double s = s0, theta = 0.0;
     for (int a = 0; a < arcs; ++a) {
       if (!(dur[a] > 0.0)) continue;
@@ -526,10 +582,11 @@ class RendezvousConnector {
     const int pieces = pieces_for(T, seg_s(), room() - reserve_);
     if (pieces < 0) return fail(ConnectStatus::ExceedsCapacity);
     const double h = T / pieces;
+    tau_carry_.setZero();
     for (int i = 0; i < pieces; ++i) {
       const double left = T - i * h;
       const Vec3 a_T = -vel() / left - natural_accel(pos(), vel());
-      if (!emit_tracked(thrust_for(a_T, q), Vec3::Zero(), q, h)) return false;
+      if (!emit_held(thrust_for(a_T, q), q, h)) return false;
     }
     return true;
   }
@@ -558,11 +615,33 @@ class RendezvousConnector {
     if (!transfer_.correct(t.x0, t.xf, 1e-9, 1e-12)) return false;
     return transfer_.fit_box(t.x0, t.xf, t.b, opt_.box_fit_passes, 1e-3, 1e-9, 1e-12);
   }
+  //! The same for a feed-forward nominal (bang-bang, line: the reference path's acceleration
+  //! minus the natural acceleration along it), which misses only by the zero-order-hold
+  //! residual. Where the policy has natural motion, a nominal that does not fit the box less
+  //! kFeedForwardMargin is declined at once (O(N), no Gramian: the duration searches try many;
+  //! its box ratio is left in nominal_ratio_),
+  //! and one that does gets the O(1) two-piece correction of ZohTransfer, which the margin
+  //! leaves room for; only when that fails is the full Gramian correction made. Without natural
+  //! motion the nominal lands exactly and this is finish_candidate().
+  static constexpr double kFeedForwardMargin = 1e-3;
+  bool finish_feedforward(const TranslationTask& t) noexcept {
+    if constexpr (Dynamics::kRotatingFrame) {
+      if (full_fit_) return finish_candidate(t);
+      transfer_.set_attitude(t.R);
+      nominal_ratio_ = transfer_.box_ratio(t.b);
+      if (!(nominal_ratio_ <= 1.0 - kFeedForwardMargin)) return false;
+      transfer_.discretize(dyn());
+      if (transfer_.correct_two_piece(dyn(), t.x0, t.xf, 1e-9, 1e-12) && transfer_.within_box(t.b))
+        return true;
+      return finish_candidate(t);
+    } else {
+      return finish_candidate(t);
+    }
+  }
 
   //! Nominal: per body axis fixed-duration (or curved: time-optimal then rest) bang-bang of
   //! duration T, minus the natural acceleration along the reference path.
   bool build_bang_bang(const TranslationTask& t, double T, bool curved) noexcept {
-    detail::AxisProfile prof[3];
     double p0[3], w0[3], pf[3], wf[3];
     for (int i = 0; i < 3; ++i) {
       p0[i] = w0[i] = pf[i] = wf[i] = 0.0;
@@ -573,11 +652,33 @@ class RendezvousConnector {
         wf[i] += t.R(j, i) * t.xf[3 + j];
       }
     }
-    for (int i = 0; i < 3; ++i) {
-      if (curved && std::fabs(wf[i]) <= 1e-12) prof[i] = detail::min_time_then_rest(p0[i], w0[i], pf[i], wf[i], t.b[i], T);
-      if (!prof[i].ok) prof[i] = detail::fixed_time_bang_bang(p0[i], w0[i], pf[i], wf[i], T);
-      if (!prof[i].ok) return false;
+    // A curved axis flies its time-optimal profile at its bound. Under natural motion that
+    // bound is first lowered by the margin and then, pass by pass, by the largest natural
+    // acceleration along the axis that the previous pass's path met, so the thrust the
+    // feed-forward adds still fits (free space: one pass at the full bound).
+    double shave[3] = {0.0, 0.0, 0.0};
+    const int passes = Dynamics::kRotatingFrame && curved ? 3 : 1;
+    for (int pass = 0; pass < passes; ++pass) {
+      detail::AxisProfile prof[3];
+      for (int i = 0; i < 3; ++i) {
+        double bound = t.b[i];
+        if constexpr (Dynamics::kRotatingFrame) bound = t.b[i] * (1.0 - 2.0 * kFeedForwardMargin) - shave[i];
+        if (curved && std::fabs(wf[i]) <= 1e-12 && bound > 0.0)
+          prof[i] = detail::min_time_then_rest(p0[i], w0[i], pf[i], wf[i], bound, T);
+        if (!prof[i].ok) prof[i] = detail::fixed_time_bang_bang(p0[i], w0[i], pf[i], wf[i], T);
+        if (!prof[i].ok) return false;
+      }
+      if (!lay_bang_bang(t, T, prof, p0, w0, shave)) return false;
+      nominal_ratio_ = -1.0;
+      if (finish_feedforward(t)) return true;
+      if (!(nominal_ratio_ > 1.0 - kFeedForwardMargin)) return false;  // not the box: no pass helps
     }
+    return false;
+  }
+  //! The pieces and the feed-forward nominal of the per-axis profiles `prof` (body axes, from
+  //! p0, w0) over T; `nat_body` gets the largest |natural acceleration| along each body axis.
+  bool lay_bang_bang(const TranslationTask& t, double T, const detail::AxisProfile* prof,
+                     const double* p0, const double* w0, double* nat_body) noexcept {
     double brk[3 * detail::AxisProfile::kMaxArcs + 1];
     int nb = 0;
     for (int i = 0; i < 3; ++i) {
@@ -609,9 +710,14 @@ class RendezvousConnector {
         aB[i] = prof[i].accel_at(tm);
         prof[i].state_at(p0[i], w0[i], tm, pB[i], vB[i]);
       }
-      transfer_.accel_T_mps2(k) = mul(t.R, aB) - natural_accel(mul(t.R, pB), mul(t.R, vB));
+      const Vec3 nat = natural_accel(mul(t.R, pB), mul(t.R, vB));
+      transfer_.accel_T_mps2(k) = mul(t.R, aB) - nat;
+      if constexpr (Dynamics::kRotatingFrame) {
+        const Vec3 nb_k = mul_t(t.R, nat);
+        for (int i = 0; i < 3; ++i) nat_body[i] = std::fmax(nat_body[i], std::fabs(nb_k[i]));
+      }
     }
-    return finish_candidate(t);
+    return true;
   }
 
   //! Nominal: along the line to x_pre from (near) rest, with the line's acceleration times
@@ -645,7 +751,7 @@ class RendezvousConnector {
       p.state_at(0.0, v0_l, tm, s, sv);
       transfer_.accel_T_mps2(k) = p.accel_at(tm) * dir - natural_accel(r0 + s * dir, sv * dir);
     }
-    return finish_candidate(t);
+    return finish_feedforward(t);
   }
 
   //! Nominal: zero, N >= 2 equal segments (the corrected sequence is the minimum-energy one).
@@ -692,8 +798,15 @@ class RendezvousConnector {
 
   //! Smallest feasible duration of build(T) in [t.T0, t.T_budget]: ×`grow` steps up from T0,
   //! then bisection. Leaves the feasible candidate on transfer_.
+  //! Under natural motion (search_min_duration_natural) the search is steered by the nominal's
+  //! box ratio instead.
   template <class Build>
   bool search_min_duration(const TranslationTask& t, double T_lo, double grow, const Build& build) noexcept {
+    if constexpr (Dynamics::kRotatingFrame) return search_min_duration_natural(t, T_lo, grow, build);
+    return search_min_duration_plain(t, T_lo, grow, build);
+  }
+  template <class Build>
+  bool search_min_duration_plain(const TranslationTask& t, double T_lo, double grow, const Build& build) noexcept {
     double lo = 0.0, hi = -1.0;
     double T = T_lo;
     for (int it = 0; it < 400 && T <= t.T_budget; ++it) {
@@ -713,6 +826,69 @@ class RendezvousConnector {
       }
     }
     return build(hi);
+  }
+  //! The same search where the policy has natural motion. Every feed-forward build leaves its
+  //! nominal's box ratio r(T) (nominal_ratio_, finish_feedforward()), which falls with T; the
+  //! first feasible T is where r meets 1 − kFeedForwardMargin. Steps up from T_lo by the
+  //! secant through the last two ratios (the first by sqrt(r), a rest-to-rest bang-bang's peak
+  //! falling as 1/T²; each step at least 0.1 % and at most 25 %; `grow` when a build gives no
+  //! ratio), then regula falsi on the bracket until it is 0.3 % wide: about 3 builds where the
+  //! plain search makes 10 to 15.
+  template <class Build>
+  bool search_min_duration_natural(const TranslationTask& t, double T_lo, double grow,
+                                   const Build& build) noexcept {
+    const double target = (1.0 - kFeedForwardMargin) * (1.0 - 2e-4);
+    const auto usable = [](double r) noexcept { return r > 0.0 && std::isfinite(r); };
+    double lo = 0.0, r_lo = -1.0, hi = -1.0, r_hi = -1.0;
+    double T = T_lo;
+    for (int it = 0; it < 400 && T <= t.T_budget; ++it) {
+      nominal_ratio_ = -1.0;
+      if (build(T)) {
+        hi = T;
+        r_hi = nominal_ratio_;
+        break;
+      }
+      const double r = nominal_ratio_;
+      double g = it < 40 ? grow : 1.25;
+      if (usable(r)) {
+        if (lo > 0.0 && usable(r_lo) && r_lo > r)
+          g = 1.0 + (1.0 - lo / T) * (r - target) / (r_lo - r);  // secant
+        else
+          g = std::sqrt(r / target);
+        g = std::fmin(1.25, std::fmax(1.001, g));
+      }
+      lo = T;
+      r_lo = r;
+      T *= g;
+    }
+    if (hi < 0.0) {
+      // No feed-forward nominal fits: far from the target, or on a weak axis, the natural
+      // acceleration it fights is a good part of the box. The full correction (Gramian and box
+      // fit, finish_candidate()) lets the path bend with the natural motion: the plain search
+      // with it, as the last resort.
+      full_fit_ = true;
+      const bool ok = search_min_duration_plain(t, T_lo, grow, build);
+      full_fit_ = false;
+      return ok;
+    }
+    bool last_ok = true;
+    for (int it = 0; it < 16 && lo > 0.0 && hi - lo > 3e-3 * hi; ++it) {
+      double mid = 0.5 * (lo + hi);
+      if (usable(r_lo) && r_hi >= 0.0 && std::isfinite(r_hi) && r_lo > r_hi) {
+        const double f = (r_lo - target) / (r_lo - r_hi);
+        mid = lo + (hi - lo) * std::fmin(0.95, std::fmax(0.05, f));
+      }
+      nominal_ratio_ = -1.0;
+      last_ok = build(mid);
+      if (last_ok) {
+        hi = mid;
+        r_hi = nominal_ratio_;
+      } else {
+        lo = mid;
+        r_lo = nominal_ratio_;
+      }
+    }
+    return last_ok || build(hi);
   }
 
   //! Min-fuel duration of the two-impulse transfer (Δv + w T), then its finite-burn build.
@@ -845,9 +1021,10 @@ class RendezvousConnector {
     const ConnectReport rep_start = report_;
     const Quat q = quat();
     for (int pass = 0; pass < 2; ++pass) {
+      tau_carry_.setZero();
       for (int k = 0; k < transfer_.segments(); ++k) {
         const Vec3 u = mul_t(t.R, transfer_.accel_T_mps2(k) * mass_kg_);
-        if (!emit_tracked(u, Vec3::Zero(), q, transfer_.segment_s(k))) return false;
+        if (!emit_held(u, q, transfer_.segment_s(k))) return false;
       }
       double d[6];
       for (int i = 0; i < 6; ++i) d[i] = t.xf[i] - x_[i];
@@ -907,8 +1084,15 @@ class RendezvousConnector {
       xg << goal_.position_m, goal_.velocity_mps;
       TranslationState xp = xg;
       if (T_s > 0.0) {
-        if constexpr (std::is_same<Dynamics, FreeSpace>::value) {
+        if constexpr (!Dynamics::kRotatingFrame) {  // no natural motion: a straight drift
           xp.head<3>() = goal_.position_m - T_s * goal_.velocity_mps;
+        } else if constexpr (kClosedFormTranslation<Dynamics>) {  // exact and time-invariant
+          const TranslationMatrix phi = dyn().transition(-T_s);  // Φ(T)⁻¹ = Φ(−T)
+          for (int i = 0; i < 6; ++i) {
+            double v = 0.0;
+            for (int j = 0; j < 6; ++j) v += phi(i, j) * xg[j];
+            xp[i] = v;
+          }
         } else {
           const TranslationMatrix phi = dyn().transition(T_s);
           double A[6][6], b[6], y[6];
@@ -962,6 +1146,16 @@ class RendezvousConnector {
   State x_ = State::Zero();
   double xpre_[6] = {};
   detail::ZohTransfer<Dynamics> transfer_{};
+  //! The last feed-forward nominal's largest body-axis |acceleration| / bound (-1: none was
+  //! measured; rotating frames only): the duration search steps by it.
+  double nominal_ratio_ = -1.0;
+  //! search_min_duration_natural()'s last resort: feed-forward nominals get the full correction.
+  bool full_fit_ = false;
+  //! Rotating frames: the Newton correction of the last tracked segment, carried to the next
+  //! (reset at the start of every rotation and of every held phase).
+  Vec3 tau_carry_ = Vec3::Zero();
+  //! Φ(h), Γ(h) of the last closed-form held segment (consecutive segments share h).
+  cw::Zoh held_zoh_{};
 };
 
 }  // namespace sbmpo::spacecraft

@@ -24,6 +24,7 @@
 //! and a plan must not change with -march=native; sbmpo/config.hpp).
 
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -345,6 +346,61 @@ class ZohTransfer {
     for (int i = 0; i < 6; ++i) d[i] = xf[i] - xN[i];
     if (!miss_exceeds(d, pos_tol_m, vel_tol_mps)) return true;
     return correct_miss(d);
+  }
+
+  //! The low-rank correction for a nominal that misses only a little (a feed-forward of a
+  //! reference path: the zero-order-hold residual): one constant δa1 added to every segment
+  //! before the split k_s (the segment boundary nearest T/2, at t_s) and one constant δa2 to
+  //! every segment from k_s on. A constant acceleration over consecutive segments is a constant
+  //! over their union, whose forced response is exact, so the six unknowns solve
+  //!   Φ(T − t_s) Γ(t_s) δa1 + Γ(T − t_s) δa2 = d   (d = xf − x_N)
+  //! with the closed forms of cw.hpp: O(N) for the prediction and O(1) for the solve, where
+  //! correct() builds an N-term Gramian. Skipped (true) when the miss is already below the
+  //! tolerances; false (accelerations unchanged) with fewer than two segments or a singular
+  //! system.
+  bool correct_two_piece(const Dynamics& d, const double x0[6], const double xf[6],
+                         double pos_tol_m, double vel_tol_mps) noexcept {
+    double xN[6], miss[6];
+    predict(x0, xN);
+    for (int i = 0; i < 6; ++i) miss[i] = xf[i] - xN[i];
+    if (!miss_exceeds(miss, pos_tol_m, vel_tol_mps)) return true;
+    if (segments_ < 2) return false;
+    const double half = 0.5 * total_s_;
+    int ks = 1;
+    double ts = start_s(1);
+    for (int k = 2; k < segments_; ++k) {
+      const double s = start_s(k);
+      if (std::fabs(s - half) < std::fabs(ts - half)) {
+        ks = k;
+        ts = s;
+      }
+    }
+    const cw::Zoh z1 = cw::zoh(d, ts), z2 = cw::zoh(d, total_s_ - ts);
+    double A[6][6], y[6];
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 3; ++j) {
+        double v = 0.0;
+        for (int l = 0; l < 6; ++l) v += z2.ad(i, l) * z1.bd(l, j);
+        A[i][j] = v;
+        A[i][3 + j] = z2.bd(i, j);
+      }
+    if (!solve6(A, miss, y)) return false;
+    for (int k = 0; k < segments_; ++k)
+      for (int j = 0; j < 3; ++j) accel_[k][j] += k < ks ? y[j] : y[3 + j];
+    return true;
+  }
+
+  //! max over segments and body axes of |(R^T a_k)_j| / b_j (inf for a zero bound in use).
+  double box_ratio(const Eigen::Vector3d& b_mps2) const noexcept {
+    double r = 0.0;
+    for (int k = 0; k < segments_; ++k)
+      for (int j = 0; j < 3; ++j) {
+        const double ab = R_(0, j) * accel_[k][0] + R_(1, j) * accel_[k][1] + R_(2, j) * accel_[k][2];
+        const double q = std::fabs(ab) / b_mps2[j];
+        if (!std::isfinite(q)) return std::numeric_limits<double>::infinity();
+        if (q > r) r = q;
+      }
+    return r;
   }
 
   //! Body acceleration R^T a_k within the per-axis bounds b (1e-9 relative) for every segment?
