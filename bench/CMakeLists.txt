@@ -72,6 +72,8 @@ endif()
 #   fuel_transfers [--altitude-km 400] [--seed 1] [--patience 300]   (prints a Markdown table)
 if(SBMPO_HAVE_SPACECRAFT)
   sbmpo_bench_exe(fuel_transfers SOURCES fuel_transfers.cpp)
+  # the clutter layouts of paper (b) for bench/orbit_targets.py (issue 19's targets)
+  sbmpo_bench_exe(orbit_layouts SOURCES orbit_layouts.cpp)
 endif()
 
 # ---- sbmpo against OMPL ------------------------------------------------------------------------

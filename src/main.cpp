@@ -285,6 +285,7 @@ PlanRun plan_scenario(Planner& planner, io::LoadedScenario& s, Clock::time_point
   sum.status = sbmpo::to_string(r.status);
   sum.solved = r.solved();
   sum.objective = s.problem.planner.objective;
+  sum.fuel_time_weight_mps2 = s.problem.planner.fuel_time_weight_mps2;
   sum.dynamics = s.problem.dynamics;
   sum.cost = r.cost;
   sum.iterations = r.iterations;

@@ -55,7 +55,7 @@ std::vector<Case> cases() {
        "scenario.yaml: start.position: key 'position' is given more than once"},
       {"unknown_enum_value", sg + "planner:\n  objective: min_tme\n",
        "scenario.yaml: planner.objective: unknown value 'min_tme' (did you mean 'min_time'?); "
-       "expected one of: min_time min_distance min_fuel"},
+       "expected one of: min_time min_distance min_fuel min_propellant"},
       {"wrong_type_list_for_number", sg + "spacecraft:\n  mass: [100]\n",
        "scenario.yaml: spacecraft.mass: expected a number, got a list"},
       {"wrong_type_word_for_number", sg + "spacecraft:\n  mass: heavy\n",

@@ -72,6 +72,7 @@ const char* objective_name(sc::Objective o) {
     case sc::Objective::MinTime: return "min_time";
     case sc::Objective::MinDistance: return "min_distance";
     case sc::Objective::MinFuel: return "min_fuel";
+    case sc::Objective::MinPropellant: return "min_propellant";
   }
   return "?";
 }

@@ -46,6 +46,7 @@ const char* name(sc::Objective o) {
     case sc::Objective::MinTime: return "min_time";
     case sc::Objective::MinDistance: return "min_distance";
     case sc::Objective::MinFuel: return "min_fuel";
+    case sc::Objective::MinPropellant: return "min_propellant";
   }
   return "?";
 }
@@ -246,7 +247,7 @@ TEST(ConnectorHcw, MinFuelAgainstTheImpulsiveTwoImpulse) {
     const sc::cw::TwoImpulse same =
         sc::cw::two_impulse(kOrbit, r0, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rf.duration_s);
     double best = 1e9, best_T = 0.0;
-    for (double T = 100.0; T <= 2500.0; T += 10.0) {
+    for (double T = 100.0; T <= 3.0 * 5554.0; T += 10.0) {  // up to three orbits
       const sc::cw::TwoImpulse ti = sc::cw::two_impulse(kOrbit, r0, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), T);
       if (ti.status == sc::cw::TransferStatus::Ok && ti.total_mps + 1e-4 * T < best) {
         best = ti.total_mps + 1e-4 * T;
@@ -259,9 +260,9 @@ TEST(ConnectorHcw, MinFuelAgainstTheImpulsiveTwoImpulse) {
                 "%.4f m/s (x%.3f); best impulsive Δv + 1e-4 T: %.4f at %4.0f s; min-time %.4f m/s "
                 "in %4.0f s\n",
                 r0[0], r0[1], r0[2], rf.delta_v_mps, rf.duration_s,
-                rf.transfer == sc::TransferKind::FiniteBurnTwoImpulse ? "finite-burn two-impulse" : "other",
+                rf.transfer == sc::TransferKind::AlignedBurns ? "aligned burns" : "other",
                 same.total_mps, ratio, best, best_T, rt.delta_v_mps, rt.duration_s);
-    EXPECT_EQ(rf.transfer, sc::TransferKind::FiniteBurnTwoImpulse);
+    EXPECT_EQ(rf.transfer, sc::TransferKind::AlignedBurns);  // the rotating-frame min-fuel transfer
     EXPECT_LT(rf.delta_v_mps, rt.delta_v_mps);
     EXPECT_LT(ratio, 1.25);  // finite burns cost a little more than impulses
     EXPECT_LT(rf.delta_v_mps + 1e-4 * rf.duration_s, 1.25 * best);

@@ -94,7 +94,9 @@ TEST(OrbitClosedForms, TwoPieceCorrectionLands) {
 // Under HCW the connector flies its held-attitude translation segments in closed form (and its
 // rotations through the model). Its proposal, flown by an independent model (the same RK4 as
 // the planner's), ends on the exact goal state (the connector aims at it, not at the edge of the
-// tolerance) to 2e-9 of the distance flown: the closed form and the integration agree.
+// tolerance) to 1e-8 of the distance flown: the closed form and the integration agree (the
+// aligned burns of min fuel land to ~4e-9: the residual body rate left by a tracked slew,
+// ~1e-9 rad/s, turns the held burns by ~1e-8 rad in the replay; the other transfers ~1e-11).
 TEST(OrbitClosedForms, ProposalsReplayedByTheModelLandExactly) {
   std::mt19937_64 rng(77);
   double worst_rel = 0.0;
@@ -121,10 +123,46 @@ TEST(OrbitClosedForms, ProposalsReplayedByTheModelLandExactly) {
         const double dist = (start.segment<3>(sc::kPos) - goal.position_m).norm();
         const double e = (f.end.segment<3>(sc::kPos) - goal.position_m).norm();
         worst_rel = std::fmax(worst_rel, e / dist);
-        EXPECT_LT(e, 2e-9 * dist) << "transfer kind " << static_cast<int>(c.last_report().transfer) << " case " << k;
+        EXPECT_LT(e, 1e-8 * dist) << "transfer kind " << static_cast<int>(c.last_report().transfer) << " case " << k;
         EXPECT_LT((f.end.segment<3>(sc::kVel) - goal.velocity_mps).norm(), 1e-8);
       }
     }
   }
   std::printf("HCW proposals replayed by the model: worst end-position error / distance %.2e\n", worst_rel);
+}
+
+// min_propellant: the aligned-burn transfer fires every burn along one body axis, so the six
+// thrusters' L1 delta-v equals the L2 one (to the finite-burn correction's off-axis part), and
+// it is close to the impulsive two-impulse transfer of its duration; the proposal lands.
+TEST(OrbitClosedForms, MinPropellantBurnsAlongOneBodyAxis) {
+  std::mt19937_64 rng(91);
+  const sc::SpacecraftParams craft = paper_vehicle();
+  const sc::SpacecraftModel<sc::NoObstacles, sc::Hcw> model(craft, sc::NoObstacles{}, sc::ModelOptions{}, kOrbit);
+  sc::ConnectorOptions co;
+  co.objective = sc::Objective::MinPropellant;
+  co.segment_s = 5.0;
+  co.fuel_time_weight_mps2 = 1e-5;
+  sc::GoalRegion goal;
+  goal.tolerance = docking_tolerance();
+  sc::RendezvousConnector<sc::Hcw> c(craft, goal, co, sc::ModelOptions{}, kOrbit);
+  double worst_l1_l2 = 1.0, worst_ratio = 0.0;
+  for (int k = 0; k < 10; ++k) {
+    const Vec3 r0 = (100.0 + 900.0 * std::uniform_real_distribution<double>(0.0, 1.0)(rng)) * on_sphere(rng);
+    const State start = make_state(r0, Vec3::Zero(), sc::quat_identity(), Vec3::Zero());
+    const int n = c(start, g_u, g_dt, kMaxConnectSegments);
+    ASSERT_GT(n, 0) << sc::to_string(c.last_report().status);
+    EXPECT_EQ(c.last_report().transfer, sc::TransferKind::AlignedBurns);
+    const Flight f = fly(model, start, g_u, g_dt, n);
+    ASSERT_TRUE(f.edges_valid && f.controls_ok);
+    EXPECT_TRUE(goal.contains(f.end));
+    double l1 = 0.0;
+    for (int i = 0; i < n; ++i) l1 += g_u[i].head<3>().cwiseAbs().sum() * g_dt[i] / craft.mass_kg;
+    const sc::cw::TwoImpulse ti = sc::cw::two_impulse(kOrbit, r0, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), f.duration_s);
+    worst_l1_l2 = std::fmax(worst_l1_l2, l1 / f.delta_v_mps);
+    worst_ratio = std::fmax(worst_ratio, l1 / ti.total_mps);
+    EXPECT_LT(l1, 1.01 * f.delta_v_mps);
+    EXPECT_LT(l1, 1.15 * ti.total_mps);
+  }
+  std::printf("min_propellant connections: worst L1 / L2 %.4f, worst L1 / impulsive two-impulse of the "
+              "same duration %.3f\n", worst_l1_l2, worst_ratio);
 }

@@ -31,6 +31,7 @@ inline const char* to_string(spacecraft::Objective o) noexcept {
     case spacecraft::Objective::MinTime: return "min_time";
     case spacecraft::Objective::MinDistance: return "min_distance";
     case spacecraft::Objective::MinFuel: return "min_fuel";
+    case spacecraft::Objective::MinPropellant: return "min_propellant";
   }
   return "unknown";
 }
@@ -69,6 +70,8 @@ struct PlanSummary {
   //! planner.goal_check_on_generation: true stops at the first goal vertex generated (faster, not
   //! A*'s optimality), false at the first one selected for expansion (A*, the paper).
   bool goal_check_on_generation = false;
+  //! planner.fuel_time_weight_mps2: the price on time, (m/s) per s, in the fuel objectives' cost
+  double fuel_time_weight_mps2 = 0.0;
   //! The scenario has an `approach` block: the worst margin of each rule over the (partial)
   //! path, exact definitions (ApproachConstraints::margins_along); NaN (null) for a rule that is
   //! off or that no point of the path falls under.
@@ -108,6 +111,9 @@ inline Json summary_json(const PlanSummary& s) {
   j["path_length_m"] = m.path_length_m;
   j["duration_s"] = m.duration_s;
   j["delta_v_mps"] = m.delta_v_mps;
+  j["propellant_delta_v_mps"] = m.delta_v_l1_mps;  // six body-axis thrusters (L1)
+  if (s.objective == spacecraft::Objective::MinFuel || s.objective == spacecraft::Objective::MinPropellant)
+    j["fuel_time_weight_mps2"] = s.fuel_time_weight_mps2;  // the price on time in the cost
   j["final_error"] = Json{{"position_m", m.final_errors.position_m},
                           {"velocity_mps", m.final_errors.velocity_mps},
                           {"attitude_deg", m.final_errors.attitude_rad * d::kRadToDeg},

@@ -67,6 +67,8 @@ class RendezvousPlanner {
   using DistanceCost = TimeRegularizedCost<PathLengthCost>;
   using FuelHeuristic = TimeRegularizedHeuristic<BasicMinFuelHeuristic<Dynamics, DeltaVNorm::L2>, TimeBound>;
   using FuelCost = TimeRegularizedCost<DeltaVL2Cost>;
+  using PropellantHeuristic = TimeRegularizedHeuristic<BasicMinFuelHeuristic<Dynamics, DeltaVNorm::L1>, TimeBound>;
+  using PropellantCost = TimeRegularizedCost<DeltaVL1Cost>;
 
   //! Build the planner for `settings` (allocates, or reuses what an earlier configure()
   //! reserved). Returns InvalidParameters when the settings, the goal or the spacecraft are
@@ -112,6 +114,7 @@ class RendezvousPlanner {
     co.max_distance_m = s.connect_max_distance_m;
     co.cruise_speed_mps = s.cruise_speed_mps;
     co.synchronize_axes = s.synchronize_axes;
+    co.fuel_time_weight_mps2 = s.fuel_time_weight_mps2;
     ApproachConnector<Dynamics> conn(craft, goal, co, s.model, dynamics);
     GoalDistanceLevels levels{goal.position_m, s.grid_coarsening_m, s.max_grid_level};
     Status st = Status::Ok;
@@ -130,6 +133,11 @@ class RendezvousPlanner {
         st = setup(fuel_, std::move(model), fuel_heuristic(goal), fuel_cost(), std::move(sampler),
                    p, std::move(conn), levels);
         active_ = Active::Fuel;
+        break;
+      case Objective::MinPropellant:
+        st = setup(prop_, std::move(model), propellant_heuristic(goal), propellant_cost(),
+                   std::move(sampler), p, std::move(conn), levels);
+        active_ = Active::Propellant;
         break;
     }
     if (st != Status::Ok) active_ = Active::None;
@@ -187,6 +195,7 @@ class RendezvousPlanner {
       case Active::Time: time_->heuristic() = time_heuristic(goal); break;
       case Active::Distance: dist_->heuristic() = distance_heuristic(goal); break;
       case Active::Fuel: fuel_->heuristic() = fuel_heuristic(goal); break;
+      case Active::Propellant: prop_->heuristic() = propellant_heuristic(goal); break;
       case Active::None: break;
     }
     visit_void([&](auto& pl) {
@@ -219,6 +228,7 @@ class RendezvousPlanner {
       case Active::Time: return &time_->model();
       case Active::Distance: return &dist_->model();
       case Active::Fuel: return &fuel_->model();
+      case Active::Propellant: return &prop_->model();
       case Active::None: break;
     }
     return nullptr;
@@ -256,7 +266,7 @@ class RendezvousPlanner {
   }
 
  private:
-  enum class Active { None, Time, Distance, Fuel };
+  enum class Active { None, Time, Distance, Fuel, Propellant };
 
   //! The minimum-time heuristic: directional translation bound, geodesic attitude bound.
   TimeHeuristic time_heuristic(const GoalRegion& goal) const noexcept {
@@ -285,6 +295,13 @@ class RendezvousPlanner {
   }
   FuelCost fuel_cost() const noexcept {
     return FuelCost{DeltaVL2Cost(craft_.mass_kg), settings_.fuel_time_weight_mps2};
+  }
+  PropellantHeuristic propellant_heuristic(const GoalRegion& goal) const noexcept {
+    return PropellantHeuristic{BasicMinFuelHeuristic<Dynamics, DeltaVNorm::L1>(goal, dynamics_),
+                               time_bound(goal), settings_.fuel_time_weight_mps2};
+  }
+  PropellantCost propellant_cost() const noexcept {
+    return PropellantCost{DeltaVL1Cost(craft_.mass_kg), settings_.fuel_time_weight_mps2};
   }
 
   //! Create the planner of this objective once; later, hand it the new parts and parameters so
@@ -316,6 +333,7 @@ class RendezvousPlanner {
       case Active::Time: return f(*time_);
       case Active::Distance: return f(*dist_);
       case Active::Fuel: return f(*fuel_);
+      case Active::Propellant: return f(*prop_);
       case Active::None: break;
     }
     empty_.status = Status::InvalidParameters;
@@ -328,6 +346,7 @@ class RendezvousPlanner {
       case Active::Time: f(*time_); break;
       case Active::Distance: f(*dist_); break;
       case Active::Fuel: f(*fuel_); break;
+      case Active::Propellant: f(*prop_); break;
       case Active::None: break;
     }
   }
@@ -343,6 +362,7 @@ class RendezvousPlanner {
   std::unique_ptr<PlannerT<TimeHeuristic, ElapsedTimeCost>> time_;
   std::unique_ptr<PlannerT<DistanceHeuristic, DistanceCost>> dist_;
   std::unique_ptr<PlannerT<FuelHeuristic, FuelCost>> fuel_;
+  std::unique_ptr<PlannerT<PropellantHeuristic, PropellantCost>> prop_;
   ResultType empty_{};
 };
 

@@ -15,7 +15,10 @@ namespace sbmpo::spacecraft {
 enum class Objective {
   MinTime,      //!< elapsed time, s (MinTimeHeuristic)
   MinDistance,  //!< path length, m (MinDistanceHeuristic)
-  MinFuel,      //!< delta-v, m/s (sum |u| dt / m)
+  MinFuel,      //!< delta-v, m/s (sum |u| dt / m): a single gimballed engine (L2)
+  //! propellant delta-v, m/s (sum (|u_x| + |u_y| + |u_z|) dt / m): six body-axis thrusters
+  //! (L1; DeltaVL1Cost, guidance/costs.hpp)
+  MinPropellant,
 };
 
 enum class SamplerKind {

@@ -611,8 +611,9 @@ inline void read_planner(const Reader& rd, const Item& it, spacecraft::Rendezvou
                      "connect_max_distance_m", "cruise_speed_mps", "substeps",
                      "max_angular_rate_deg_s"});
   if (const Item c = rd.child(it, "objective"); Reader::present(c)) {
-    const std::string s = rd.choice(c, {"min_time", "min_distance", "min_fuel"});
-    p.objective = s == "min_time" ? Objective::MinTime : s == "min_distance" ? Objective::MinDistance : Objective::MinFuel;
+    const std::string s = rd.choice(c, {"min_time", "min_distance", "min_fuel", "min_propellant"});
+    p.objective = s == "min_time" ? Objective::MinTime : s == "min_distance" ? Objective::MinDistance
+                : s == "min_fuel" ? Objective::MinFuel : Objective::MinPropellant;
   }
   if (const Item c = rd.child(it, "step_s"); Reader::present(c)) p.step_s = rd.positive(c);
   if (const Item c = rd.child(it, "samples_per_expansion"); Reader::present(c))

@@ -258,9 +258,9 @@ class SpacecraftModel {
     const auto f = [this](const State& s, const Control& c) noexcept { return derivative(s, c); };
     return sbmpo::rk4(f, x, u, dt_s, substeps, [](State& s) noexcept { normalize_quaternion(s); });
   }
-  //! Integrate dt_s seconds with substeps_for(x, dt_s) sub-steps: the model's own step.
+  //! Integrate dt_s seconds with substeps_for(x, u, dt_s) sub-steps: the model's own step.
   State step(const State& x, const Control& u, double dt_s) const noexcept {
-    return step(x, u, dt_s, substeps_for(x, dt_s));
+    return step(x, u, dt_s, substeps_for(x, u, dt_s));
   }
 
   //! Sub-steps used for a step of dt_s seconds from x: at least options().substeps, and enough
@@ -274,6 +274,35 @@ class SpacecraftModel {
     if (!(need > static_cast<double>(base))) return base;  // also NaN: the guard rejects it later
     if (need >= 4096.0) return 4096;
     return static_cast<int>(std::ceil(need));
+  }
+  //! Sub-steps of the edge (x, u, dt_s): substeps_for(x, dt_s), except for a coast (thrust
+  //! exactly zero) longer than a minute in a rotating frame, the coast arcs of a transfer of
+  //! several orbits. There the largest torque's turn over dt², which substeps_for() assumes,
+  //! would give every such edge the 4096 cap; a coast's translation does not depend on the
+  //! attitude, so the turn is estimated from the edge's own angular acceleration at its start,
+  //! (|ω| + |ω'(x, u)| dt) dt (a body held at rest in T with the holding torque turns by
+  //! nothing), and the step keeps the frame's turn n dt to 0.02 rad per sub-step (RK4 error of
+  //! the translation ~(0.02)⁵/120 relative per sub-step). Every other edge, and every edge in
+  //! a non-rotating frame, is integrated exactly as before. A function of the edge's start and
+  //! control only, so integration stays deterministic.
+  int substeps_for(const State& x, const Control& u, double dt_s) const noexcept {
+    if constexpr (!Dynamics::kRotatingFrame) {
+      (void)u;
+      return substeps_for(x, dt_s);
+    } else {
+      const double h = std::fabs(dt_s);
+      const bool coast = u[kThrust] == 0.0 && u[kThrust + 1] == 0.0 && u[kThrust + 2] == 0.0;
+      if (!coast || !(h > 60.0)) return substeps_for(x, dt_s);
+      const int base = options_.substeps;
+      const double w = x.template segment<3>(kOmega).norm();
+      const double wdot = derivative(x, u).template segment<3>(kOmega).norm();
+      const double turn = (w + std::fmin(wdot, alpha_max_radps2_) * h) * h;
+      const double need = std::fmax(turn / options_.max_rotation_per_substep_rad,
+                                    dynamics_.frame_rate_T_radps().norm() * h / 0.02);
+      if (!(need > static_cast<double>(base))) return base;  // also NaN: the guard rejects it later
+      if (need >= 4096.0) return 4096;
+      return static_cast<int>(std::ceil(need));
+    }
   }
 
   //! Model interface: one planning edge. Returns false for unusable params, a non-finite end

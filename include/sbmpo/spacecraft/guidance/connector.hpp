@@ -116,7 +116,7 @@
 #include "sbmpo/spacecraft/dynamics/traits.hpp"
 #include "sbmpo/spacecraft/goal.hpp"
 #include "sbmpo/spacecraft/guidance/connector_types.hpp"
-#include "sbmpo/spacecraft/guidance/detail/translation_search.hpp"
+#include "sbmpo/spacecraft/guidance/detail/aligned_burns.hpp"
 #include "sbmpo/spacecraft/guidance/detail/zoh_transfer.hpp"
 #include "sbmpo/spacecraft/params.hpp"
 #include "sbmpo/spacecraft/state.hpp"
@@ -125,8 +125,8 @@ namespace sbmpo::spacecraft {
 
 //! The analytic connector for the dynamics policy `Dynamics` (file comment).
 template <class Dynamics = FreeSpace>
-class RendezvousConnector : public detail::ConnectorTranslation<Dynamics> {
-  using Base = detail::ConnectorTranslation<Dynamics>;
+class RendezvousConnector : public detail::ConnectorBurns<Dynamics> {
+  using Base = detail::ConnectorBurns<Dynamics>;
 
  public:
   using DynamicsType = Dynamics;
@@ -195,6 +195,7 @@ class RendezvousConnector : public detail::ConnectorTranslation<Dynamics> {
   using Base::slew;
   using Base::brake;
   using Base::translate;
+  using Base::aligned_burns;
 
   // ---- the whole manoeuvre -------------------------------------------------------------------
   ConnectStatus connect(const State& from, Control* u, double* dt_s, int capacity) noexcept {
@@ -266,16 +267,33 @@ class RendezvousConnector : public detail::ConnectorTranslation<Dynamics> {
     }
 
     if (!despin(head_start)) return status_;
-    const bool brake_first = opt_.objective == Objective::MinDistance ||
-                             (opt_.objective == Objective::MinFuel && !Dynamics::kRotatingFrame);
-    if (brake_first && !brake()) return status_;
+    const bool fuel = opt_.objective == Objective::MinFuel || opt_.objective == Objective::MinPropellant;
+    // Aligned burns (aligned_burns.hpp): for the propellant objective, and for the fuel one
+    // under a rotating frame (transfers of up to three orbits); the held-attitude transfer
+    // below is the fallback.
+    bool burned = false;
+    if (opt_.objective == Objective::MinPropellant || (fuel && Dynamics::kRotatingFrame)) {
+      const int n_mark = n_;
+      const State x_mark = x_;
+      const ConnectReport rep_mark = report_;
+      burned = aligned_burns(q_pre);
+      if (!burned) {
+        n_ = n_mark;
+        x_ = x_mark;
+        report_ = rep_mark;
+        status_ = ConnectStatus::Connected;
+      }
+    }
+    const bool brake_first = opt_.objective == Objective::MinDistance || (fuel && !Dynamics::kRotatingFrame);
+    if (!burned && brake_first && !brake()) return status_;
     // The slew's attitude error (second order in the segment, for an anisotropic body or a
-    // rotating frame) is removed by up to two more, short, slews.
-    for (int k = 0; k < 3; ++k) {
+    // rotating frame) is removed by up to two more, short, slews (not after aligned burns: their
+    // last slew ends the translation, and the chaser would drift on during the extra ones).
+    for (int k = burned ? 3 : 0; k < 3; ++k) {
       if (k > 0 && !(attitude_angle_rad(quat(), q_pre) > 1e-9)) break;
       if (!slew(q_pre, head_start)) return status_;
     }
-    if (!translate()) return status_;
+    if (!burned && !translate()) return status_;
     if (S > 0.0) {
       const double sd[1] = {alpha_s}, du[1] = {T_s};
       reserve_ = 0;

@@ -90,6 +90,7 @@ enum class TransferKind : std::uint8_t {
   StraightLine,       //!< accelerate / cruise / brake along the line
   FiniteBurnTwoImpulse,
   MinimumEnergy,
+  AlignedBurns,       //!< burns along one body axis each, the body turned between them
 };
 
 //! What the last call did: the reason, and for a connection its size, duration and cost.

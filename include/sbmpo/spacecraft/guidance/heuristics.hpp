@@ -33,6 +33,8 @@
 //! min_time_heuristic.hpp, min_distance_heuristic.hpp, min_fuel_heuristic.hpp; the
 //! directional minimum-time bound is directional_time.hpp.
 
+#include "sbmpo/spacecraft/dynamics/free_space.hpp"
+#include "sbmpo/spacecraft/dynamics/hcw.hpp"  // the orbital policy of Basic...Heuristic<Hcw>
 #include "sbmpo/spacecraft/guidance/min_distance_heuristic.hpp"
 #include "sbmpo/spacecraft/guidance/min_fuel_heuristic.hpp"
 #include "sbmpo/spacecraft/guidance/min_time_heuristic.hpp"

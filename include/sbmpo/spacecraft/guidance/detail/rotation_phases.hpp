@@ -116,32 +116,58 @@ class ConnectorRotations : public ConnectorCore<Dynamics> {
     return track_rotation(e, s0, sd, du, 1, thrust);
   }
 
-  //! Phase 3: rest-to-rest rotation to q_target about the fixed body axis of q⁻¹ q_target.
-  bool slew(const Quat& q_target, bool thrust) noexcept {
-    const Vec3 phi = rotation_vector_rad(quat_multiply(quat_conjugate(quat()), q_target));
+  //! A rest-to-rest rotation about a fixed body axis (triangular or trapezoidal rate profile).
+  struct SlewPlan {
+    bool ok = false;  //!< false: the torque box cannot follow any such profile
+    Vec3 e = Vec3::UnitX();
+    double sd[3] = {0.0, 0.0, 0.0}, du[3] = {0.0, 0.0, 0.0};
+    int arcs = 0;
+    double total_s = 0.0;
+  };
+  //! The slew from q_from to q_target about the fixed body axis of q_from⁻¹ q_target (the
+  //! torque designed at the current position; nothing is emitted).
+  SlewPlan plan_slew(const Quat& q_from, const Quat& q_target) const noexcept {
+    SlewPlan p;
+    const Vec3 phi = rotation_vector_rad(quat_multiply(quat_conjugate(q_from), q_target));
     const double theta = phi.norm();
-    if (!(theta > 1e-12)) return true;
+    if (!(theta > 1e-12)) {
+      p.ok = true;
+      return p;
+    }
     const Vec3 e = phi / theta;
-    const Quat q_now = quat();
-    const Quat qs[3] = {q_now, quat_multiply(q_now, quat_from_rotation_vector_rad(0.5 * theta * e)),
+    const Quat qs[3] = {q_from, quat_multiply(q_from, quat_from_rotation_vector_rad(0.5 * theta * e)),
                         q_target};
     const double cap = rate_cap_radps();
     const auto peak = [theta, cap](double a) noexcept { return std::fmin(std::sqrt(a * theta), cap); };
     const double alpha = design_alpha(e, 0.0, peak, true, false, qs, 3);
-    if (!(alpha > 0.0)) return fail(ConnectStatus::StartRateTooHigh);
-    double sd[3], du[3];
-    int arcs;
+    if (!(alpha > 0.0)) return p;
+    p.e = e;
     if (alpha * theta <= cap * cap) {  // triangular
       const double ta = std::sqrt(theta / alpha);
-      sd[0] = alpha, du[0] = ta, sd[1] = -alpha, du[1] = ta;
-      arcs = 2;
+      p.sd[0] = alpha, p.du[0] = ta, p.sd[1] = -alpha, p.du[1] = ta;
+      p.arcs = 2;
     } else {  // trapezoidal: accelerate to the cap, coast, brake
       const double ta = cap / alpha, th_a = 0.5 * cap * cap / alpha;
-      sd[0] = alpha, du[0] = ta, sd[1] = 0.0, du[1] = (theta - 2.0 * th_a) / cap;
-      sd[2] = -alpha, du[2] = ta;
-      arcs = 3;
+      p.sd[0] = alpha, p.du[0] = ta, p.sd[1] = 0.0, p.du[1] = (theta - 2.0 * th_a) / cap;
+      p.sd[2] = -alpha, p.du[2] = ta;
+      p.arcs = 3;
     }
-    return track_rotation(e, 0.0, sd, du, arcs, thrust);
+    for (int a = 0; a < p.arcs; ++a) p.total_s += p.du[a];
+    p.ok = true;
+    return p;
+  }
+  //! Fly a plan made from the current attitude, thrust off.
+  bool fly_slew(const SlewPlan& p) noexcept {
+    if (!p.ok) return fail(ConnectStatus::StartRateTooHigh);
+    return p.arcs == 0 || track_rotation(p.e, 0.0, p.sd, p.du, p.arcs, false);
+  }
+
+  //! Phase 3: rest-to-rest rotation to q_target about the fixed body axis of q⁻¹ q_target.
+  bool slew(const Quat& q_target, bool thrust) noexcept {
+    const SlewPlan p = plan_slew(quat(), q_target);
+    if (!p.ok) return fail(ConnectStatus::StartRateTooHigh);
+    if (p.arcs == 0) return true;
+    return track_rotation(p.e, 0.0, p.sd, p.du, p.arcs, thrust);
   }
 
 

@@ -212,7 +212,8 @@ class ConnectorNominals : public ConnectorRotations<Dynamics> {
     if (!(a > 0.0) || !std::isfinite(a)) return false;
     double cruise = opt_.cruise_speed_mps;
     const double w = opt_.fuel_time_weight_mps2;
-    if (!(cruise > 0.0) && opt_.objective == Objective::MinFuel && w > 0.0 && std::isfinite(w))
+    const bool fuel = opt_.objective == Objective::MinFuel || opt_.objective == Objective::MinPropellant;
+    if (!(cruise > 0.0) && fuel && w > 0.0 && std::isfinite(w))
       cruise = std::sqrt(0.5 * w * L);
     if (cruise > 0.0) cruise = std::fmax(cruise, L / (0.9 * t.T_budget));  // fit the budget
     const detail::AxisProfile p = detail::line_profile(L, v0_l, vf_l, a, cruise);

@@ -246,6 +246,7 @@ class ConnectorTranslation : public ConnectorNominals<Dynamics> {
         if (ok) report_.transfer = TransferKind::StraightLine;
         break;
       case Objective::MinFuel:
+      case Objective::MinPropellant:
         if (!rotating) {
           ok = line();
           if (ok) report_.transfer = TransferKind::StraightLine;
