@@ -35,6 +35,7 @@ void fill_summary(const io::LoadedScenario& s, const Planner& planner, const Pla
   sum.status = sbmpo::to_string(r.status);
   sum.solved = r.solved();
   sum.objective = s.problem.planner.objective;
+  sum.fuel_time_weight_mps2 = s.problem.planner.fuel_time_weight_mps2;
   sum.dynamics = s.problem.dynamics;
   sum.cost = r.cost;
   sum.iterations = r.iterations;
