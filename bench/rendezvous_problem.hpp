@@ -181,7 +181,13 @@ class SbmpoRendezvous {
     const double inflate = 0.5 * s_.vehicle.size_m.norm() + s_.clearance_m;
     for (const Sphere& b : s_.spheres) hints.push_back({b.centre_m, b.radius_m + inflate});
     planner_->set_obstacle_hints(hints);
+    std::vector<sc::Obstacle> obstacles(s_.spheres.size());  // the obstacle-aware heuristic's (if on)
+    for (std::size_t i = 0; i < s_.spheres.size(); ++i)
+      obstacles[i].shape = sc::obstacles::Sphere{s_.spheres[i].centre_m, s_.spheres[i].radius_m};
+    planner_->set_bound_obstacles(obstacles, s_.clearance_m, false);
   }
+  //! The obstacle bound's figures of the last plan (nullptr when off).
+  const sc::ObstacleBoundStats* bound_stats() const noexcept { return planner_->obstacle_bound_stats(); }
   bool ok() const noexcept { return ok_; }
   const char* invalid_parameter() const noexcept { return planner_->invalid_parameter(); }
   //! Re-configure with another seed / sample count / budget (allocates).

@@ -45,6 +45,9 @@ static void apply(sc::RendezvousSettings& s, const std::string& k, const std::st
   else if (k == "budget") s.time_budget_s = d;
   else if (k == "aligned") s.heuristic_assume_aligned = i != 0;
   else if (k == "eq10") s.imminent_collision = i != 0;
+  else if (k == "bound") s.obstacle_bound = i != 0;
+  else if (k == "bound_cell") s.obstacle_bound_cell_m = d;
+  else if (k == "bound_cells") s.obstacle_bound_max_cells = i;
   else { std::fprintf(stderr, "unknown key %s\n", k.c_str()); std::exit(2); }
 }
 

@@ -301,6 +301,10 @@ PlanRun plan_scenario(Planner& planner, io::LoadedScenario& s, Clock::time_point
   sum.connect_attempts = r.connect_attempts;
   sum.connected_segments = r.connected_segments;
   sum.goal_check_on_generation = s.problem.planner.goal_check_on_generation;
+  if (const sc::ObstacleBoundStats* b = planner.obstacle_bound_stats()) {
+    sum.obstacle_bound = true;
+    sum.obstacle_bound_stats = *b;
+  }
   if (s.problem.approach.enabled) {
     sc::ApproachCheckOptions exact;  // the definitions' limits, no planner margin
     exact.cone_margin_rad = exact.speed_margin_mps = exact.distance_margin_m = exact.plume_margin_rad = 0.0;

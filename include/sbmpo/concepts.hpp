@@ -37,6 +37,9 @@
 //!   double operator()(const State& x) const;
 //!   // Optional: called by Planner::set_goal() with the goal every plan aims at.
 //!   void set_goal(const Goal& goal);
+//!   // Optional: called at the start of every plan() with its start, inside the timed part and
+//!   // before the first estimate (to precompute for this plan; must not allocate or throw).
+//!   void prepare(const State& start) noexcept;
 //! };
 //! @endcode
 //!
@@ -197,6 +200,12 @@ template <class T, class G, class = void>
 struct has_set_goal : std::false_type {};
 template <class T, class G>
 struct has_set_goal<T, G, void_t<decltype(std::declval<T&>().set_goal(std::declval<const G&>()))>>
+    : std::true_type {};
+
+template <class T, class S, class = void>
+struct has_prepare : std::false_type {};
+template <class T, class S>
+struct has_prepare<T, S, void_t<decltype(std::declval<T&>().prepare(std::declval<const S&>()))>>
     : std::true_type {};
 
 template <class Gp, class S, class = void>

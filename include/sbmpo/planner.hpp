@@ -250,6 +250,7 @@ class Planner {
 
     sampler_.reset(p.seed);
     if constexpr (detail::has_reset<Connector>::value) connector_.reset(p.seed);
+    if constexpr (detail::has_prepare<Heuristic, State>::value) heuristic_.prepare(start);
     grid_.clear();
     open_.clear();
     incumbent_ = Incumbent{};

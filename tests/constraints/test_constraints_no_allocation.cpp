@@ -202,10 +202,13 @@ TEST_P(NoAllocationKind, WholePlans) {
   p.goal = sc::paper_goal(sc::standard_tolerance());
   p.obstacles = clutter(kind);
   for (sc::Objective obj : {sc::Objective::MinTime, sc::Objective::MinDistance, sc::Objective::MinFuel}) {
-    for (bool connect : {true, false}) {
+    for (int variant = 0; variant < 3; ++variant) {
+      const bool connect = variant != 1;
       p.planner = sc::RendezvousSettings{};
       p.planner.objective = obj;
       p.planner.analytic_connection = connect;
+      // variant 2: the obstacle-aware heuristic on (its field is computed inside plan()).
+      if (variant == 2) p.planner.obstacle_bound = true;
       p.planner.max_iterations = 1500;
       p.planner.max_nodes = 60000;
       sc::ObstacleField f;
@@ -218,7 +221,7 @@ TEST_P(NoAllocationKind, WholePlans) {
         const long n = c.stop();
         if (n) print_first_site();
         EXPECT_EQ(n, 0) << clutter_name(kind) << ", objective " << static_cast<int>(obj) << ", connection "
-                        << connect << ", round " << round;
+                        << connect << ", obstacle bound " << p.planner.obstacle_bound << ", round " << round;
         if (kind != 5 || !connect) {  // without obstacles the root connects straight to the goal
           EXPECT_GT(r.nodes + r.connect_attempts, 50) << "the plan must do real work";
         } else {

@@ -6,12 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <random>
 
 #include "heuristic_backward.hpp"
 #include "obstacle_scenes.hpp"
 #include "sbmpo/spacecraft/guidance/directional_time.hpp"
+#include "sbmpo/spacecraft/guidance/samplers.hpp"
 #include "sbmpo/spacecraft/guidance/obstacle_aware_heuristic.hpp"
 #include "sbmpo/spacecraft/guidance/obstacle_bound.hpp"
 
@@ -76,7 +76,7 @@ TEST(ObstacleBound, ExactAroundOneBall) {
     const Eigen::Vector3d goal = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized() * (R + rho + 2.0 + 20.0 * std::fabs(u(rng)));
     const Eigen::Vector3d start = -goal.normalized() * (R + 40.0);
     const std::vector<sc::Obstacle> obs{obs_scene::sphere(c, R)};
-    const sc::ObstacleBound b = make_bound(obs, rho, start, goal, std::getenv("CELL") ? std::atof(std::getenv("CELL")) : 0.0);
+    const sc::ObstacleBound b = make_bound(obs, rho, start, goal, 1.0);
     ASSERT_TRUE(b.ready());
     if (scene == 0) std::printf("  cells %d x %d x %d of %.2f m, %.1f ms, %lld blocked\n", b.stats().nx, b.stats().ny, b.stats().nz, b.stats().cell_m, 1e3 * b.stats().compute_time_s, (long long)b.stats().blocked_cells);
     for (int k = 0; k < 3000; ++k) {
@@ -91,7 +91,7 @@ TEST(ObstacleBound, ExactAroundOneBall) {
   }
   t.print("one ball, exact shortest path");
   EXPECT_EQ(t.violations, 0) << "worst excess " << t.worst_excess;
-  EXPECT_GT(t.sum / t.n, 0.75);
+  EXPECT_GT(t.sum / t.n, 0.85);
 }
 
 // Walls with a hole (the detour families), in random orientations, and random clutter: the
@@ -120,7 +120,7 @@ TEST(ObstacleBound, BelowRoadmapPaths) {
       }
     }
     if (!obs_scene::free_point(obs, rho + 0.1, start)) continue;
-    const sc::ObstacleBound b = make_bound(obs, rho, start, goal);
+    const sc::ObstacleBound b = make_bound(obs, rho, start, goal, 1.0);
     ASSERT_TRUE(b.ready());
     const Eigen::Vector3d lo = start.cwiseMin(goal).array() - 22.0, hi = start.cwiseMax(goal).array() + 22.0;
     const Roadmap r = obs_scene::roadmap(obs, rho, lo, hi, 1500, 9.0, {goal, start}, 100 + scene);
@@ -240,6 +240,7 @@ void run_programs(Counts& c, const Dynamics& dyn, long programs, std::uint64_t s
     auto bound = std::make_shared<sc::ObstacleBound>();
     sc::ObstacleBoundOptions bo;
     bo.max_cells = 40000;
+    bo.cell_m = 1.0;  // small spheres: no field by default
     ASSERT_EQ(bound->configure(obs, std::vector<double>(obs.size(), rho), bo), nullptr);
     sc::GoalRegion g;
     g.position_m = goal.segment<3>(sc::kPos);
@@ -289,4 +290,40 @@ TEST(ObstacleBound, BackwardProgramsBesideObstacles) {
     s->print();
     EXPECT_EQ(s->violations, 0) << s->name << " worst excess " << s->worst_excess;
   }
+}
+
+// The detour samples follow the geometric path: in front of a wall whose gap is 12 m off the
+// line, the waypoint lies toward the gap, and the guided samples thrust toward it.
+TEST(ObstacleBound, SamplesFollowThePath) {
+  const std::vector<sc::Obstacle> obs = obs_scene::wall(Eigen::Quaterniond::Identity(), -15.0, 30.0, 12.0, 0.0, 8.0);
+  auto bound = std::make_shared<sc::ObstacleBound>();
+  ASSERT_EQ(bound->configure(obs, std::vector<double>(obs.size(), 0.98), sc::ObstacleBoundOptions{}), nullptr);
+  bound->set_goal(Eigen::Vector3d::Zero());
+  bound->prepare(Eigen::Vector3d(-45.0, 0.0, 0.0));
+  ASSERT_TRUE(bound->ready());
+  sc::SamplerOptions so;
+  so.guided = 10;
+  sc::RendezvousSampler sampler(sc::SpacecraftParams{}, so);
+  sampler.set_goal(sc::GoalRegion{});
+  sampler.set_path_field(bound);
+  sc::State x = sc::State::Zero();
+  x.segment<3>(sc::kPos) = Eigen::Vector3d(-22.0, 0.0, 0.0);
+  x[sc::kQuat] = 1.0;  // aligned: body thrust = target-frame thrust
+  Eigen::Vector3d wp;
+  ASSERT_TRUE(sampler.laws().path_waypoint(x, so.path_lookahead_m, wp));
+  EXPECT_GT(wp.y(), 4.0) << "the waypoint lies toward the gap";
+  EXPECT_GT(bound->path_length_m(x.segment<3>(sc::kPos)), x.segment<3>(sc::kPos).norm()) << "the wall lengthens the way";
+  for (int k = 0; k < 2 + so.path_samples; ++k) {
+    sc::Control u;
+    double dt = 0.0;
+    sampler(x, 7, k, 12, u, dt);
+    EXPECT_GT(u[sc::kThrust + 1], 0.0) << "sample " << k << " thrusts toward the gap";
+  }
+  // Without the field, the first sample is the objective's own law, straight at the goal.
+  sc::RendezvousSampler plain(sc::SpacecraftParams{}, so);
+  plain.set_goal(sc::GoalRegion{});
+  sc::Control u;
+  double dt = 0.0;
+  plain(x, 7, 0, 12, u, dt);
+  EXPECT_NEAR(u[sc::kThrust + 1], 0.0, 1e-12);
 }

@@ -74,6 +74,9 @@ struct PlanSummary {
   //! off or that no point of the path falls under.
   bool approach = false;
   spacecraft::ApproachMargins approach_margins;
+  //! planner.obstacle_bound: what its field did (grid, time, memory; guidance/obstacle_bound.hpp).
+  bool obstacle_bound = false;
+  spacecraft::ObstacleBoundStats obstacle_bound_stats;
 };
 
 namespace detail::summary {
@@ -136,6 +139,17 @@ inline Json summary_json(const PlanSummary& s) {
                      {"connect_attempts", s.connect_attempts},
                      {"connected_segments", s.connected_segments},
                      {"goal_check", s.goal_check_on_generation ? "on_generation" : "on_selection"}};
+  if (s.obstacle_bound) {
+    const spacecraft::ObstacleBoundStats& b = s.obstacle_bound_stats;
+    j["obstacle_bound"] = Json{{"ready", b.ready},
+                               {"cells", Json::array({b.nx, b.ny, b.nz})},
+                               {"cell_m", b.cell_m},
+                               {"blocked_cells", b.blocked_cells},
+                               {"reached_cells", b.reached_cells},
+                               {"compute_time_s", b.compute_time_s},
+                               {"computations", b.computations},
+                               {"memory_bytes", b.memory_bytes}};
+  }
   return j;
 }
 

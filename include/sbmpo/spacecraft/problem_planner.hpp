@@ -87,6 +87,11 @@ class ProblemPlanner {
     if (active_ == DynamicsChoice::Model::Hcw) return hcw_ ? hcw_->invalid_parameter() : "not configured";
     return free_ ? free_->invalid_parameter() : "not configured";
   }
+  //! What the obstacle bound did in the last plan (nullptr when planner.obstacle_bound is off).
+  const ObstacleBoundStats* obstacle_bound_stats() const noexcept {
+    if (!ready_) return nullptr;
+    return active_ == DynamicsChoice::Model::Hcw ? hcw_->obstacle_bound_stats() : free_->obstacle_bound_stats();
+  }
   //! The facades, for what the forwarding above does not cover (nullptr until first used).
   FreeSpacePlanner* free_space() noexcept { return free_.get(); }
   HcwPlanner* hcw() noexcept { return hcw_.get(); }

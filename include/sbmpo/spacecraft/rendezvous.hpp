@@ -24,6 +24,8 @@
 #include "sbmpo/spacecraft/guidance/costs.hpp"
 #include "sbmpo/spacecraft/guidance/directional_time.hpp"
 #include "sbmpo/spacecraft/guidance/heuristics.hpp"
+#include "sbmpo/spacecraft/guidance/obstacle_aware_heuristic.hpp"
+#include "sbmpo/spacecraft/guidance/obstacle_bound.hpp"
 #include "sbmpo/spacecraft/guidance/samplers.hpp"
 #include "sbmpo/spacecraft/guidance/time_regularized.hpp"
 #include "sbmpo/spacecraft/metrics.hpp"
@@ -62,10 +64,14 @@ class RendezvousPlanner {
   using PlannerT = Planner<State, Control, Model, H, GoalRegion, C, Sampler,
                            ApproachConnector<Dynamics>, GoalDistanceLevels>;
   using TimeBound = BasicMinTimeHeuristic<Dynamics>;
-  using TimeHeuristic = BasicDirectionalMinTimeHeuristic<Dynamics>;
-  using DistanceHeuristic = TimeRegularizedHeuristic<BasicMinDistanceHeuristic<Dynamics>, TimeBound>;
+  // Each objective's heuristic, inside the obstacle-aware wrapper (exactly the inner one unless
+  // settings.obstacle_bound; guidance/obstacle_aware_heuristic.hpp).
+  using TimeHeuristic = ObstacleAwareHeuristic<BasicDirectionalMinTimeHeuristic<Dynamics>, Dynamics>;
+  using DistanceHeuristic =
+      ObstacleAwareHeuristic<TimeRegularizedHeuristic<BasicMinDistanceHeuristic<Dynamics>, TimeBound>, Dynamics>;
   using DistanceCost = TimeRegularizedCost<PathLengthCost>;
-  using FuelHeuristic = TimeRegularizedHeuristic<BasicMinFuelHeuristic<Dynamics, DeltaVNorm::L2>, TimeBound>;
+  using FuelHeuristic =
+      ObstacleAwareHeuristic<TimeRegularizedHeuristic<BasicMinFuelHeuristic<Dynamics, DeltaVNorm::L2>, TimeBound>, Dynamics>;
   using FuelCost = TimeRegularizedCost<DeltaVL2Cost>;
 
   //! Build the planner for `settings` (allocates, or reuses what an earlier configure()
@@ -91,6 +97,10 @@ class RendezvousPlanner {
       invalid_ = "step_fraction";
     if (invalid_ == nullptr && !(s.grid_coarsening_m >= 0.0 && std::isfinite(s.grid_coarsening_m)))
       invalid_ = "grid_coarsening_m";
+    if (invalid_ == nullptr && s.obstacle_bound) {
+      if (!bound_) bound_ = std::make_shared<ObstacleBound>();
+      invalid_ = bound_->configure({}, {}, bound_options(s));  // obstacles: set_bound_obstacles()
+    }
     if (invalid_ != nullptr) return Status::InvalidParameters;
 
     const Params p = params_for(s);
@@ -106,6 +116,7 @@ class RendezvousPlanner {
     so.min_step_s = s.min_step_s;
     so.step_fraction = s.step_fraction;
     Sampler sampler(craft, so, dynamics);
+    sampler.set_path_field(bound_if_on());
     ConnectorOptions co;
     co.objective = s.objective;
     co.segment_s = s.step_s;
@@ -160,6 +171,7 @@ class RendezvousPlanner {
       hints.push_back({b.center_m, b.radius_m + inflate});
     }
     set_obstacle_hints(hints);
+    set_bound_obstacles(problem.obstacles, problem.planner.clearance_m, problem.approach.enabled && problem.approach.cone.enabled);
     // The approach rules (if any) for the analytic connection: guided approach (approach_connector.hpp).
     const ApproachConstraints rules = make_approach_constraints(problem);
     visit_void([&](auto& pl) { pl.connector().set_approach(rules); });
@@ -168,6 +180,26 @@ class RendezvousPlanner {
   //! The obstacles the sampler's detour aims go around (guidance/samplers.hpp); allocates.
   void set_obstacle_hints(const std::vector<GuidanceHint>& hints) {
     visit_void([&](auto& pl) { pl.sampler().set_obstacle_hints(hints); });
+  }
+  //! The obstacles of the obstacle-aware heuristic (settings.obstacle_bound; allocates): each
+  //! inflated by the chaser's inscribed radius and its clearance less the 0.02 m an edge may
+  //! lose between certified poses (the contact margin for a target-body obstacle when the
+  //! approach corridor is on). Call after configure(); configure(Problem) does.
+  void set_bound_obstacles(const std::vector<Obstacle>& obstacles, double clearance_m, bool contact_corridor) {
+    if (!bound_ || !settings_.obstacle_bound) return;
+    const double r_in = 0.5 * craft_.size_m.minCoeff();
+    const double contact = 0.02;  // ObstacleFieldOptions::contact_margin_m's default
+    std::vector<double> rho(obstacles.size());
+    for (std::size_t i = 0; i < obstacles.size(); ++i) {
+      const double c = contact_corridor && obstacles[i].target_body ? std::fmin(clearance_m, contact) : clearance_m;
+      rho[i] = r_in + std::fmax(0.0, c - 0.02);
+    }
+    (void)bound_->configure(obstacles, rho, bound_options(settings_));
+    bound_->set_goal(goal_.position_m);
+  }
+  //! What the obstacle bound did in the last plan (nullptr when settings.obstacle_bound is off).
+  const ObstacleBoundStats* obstacle_bound_stats() const noexcept {
+    return bound_ && settings_.obstacle_bound ? &bound_->stats() : nullptr;
   }
   //! Plan from the configured Problem's start.
   const ResultType& plan() noexcept { return plan(start_); }
@@ -183,6 +215,7 @@ class RendezvousPlanner {
   //! A new goal for the next plans (no allocation): a moving port, say.
   void set_goal(const GoalRegion& goal) noexcept {
     goal_ = goal;
+    if (bound_) bound_->set_goal(goal.position_m);
     switch (active_) {  // the heuristics precompute from the goal: build them again (no allocation)
       case Active::Time: time_->heuristic() = time_heuristic(goal); break;
       case Active::Distance: dist_->heuristic() = distance_heuristic(goal); break;
@@ -258,11 +291,22 @@ class RendezvousPlanner {
  private:
   enum class Active { None, Time, Distance, Fuel };
 
+  //! The obstacle bound's grid settings.
+  static ObstacleBoundOptions bound_options(const RendezvousSettings& s) noexcept {
+    ObstacleBoundOptions o;
+    o.cell_m = s.obstacle_bound_cell_m;
+    o.max_cells = s.obstacle_bound_max_cells;
+    return o;
+  }
+  //! The bound the heuristics share: none when the setting is off.
+  std::shared_ptr<ObstacleBound> bound_if_on() const noexcept {
+    return settings_.obstacle_bound ? bound_ : std::shared_ptr<ObstacleBound>();
+  }
   //! The minimum-time heuristic: directional translation bound, geodesic attitude bound.
   TimeHeuristic time_heuristic(const GoalRegion& goal) const noexcept {
-    TimeHeuristic h(craft_, goal, AttitudeBound::Geodesic, dynamics_);
+    BasicDirectionalMinTimeHeuristic<Dynamics> h(craft_, goal, AttitudeBound::Geodesic, dynamics_);
     h.set_local_widening(settings_.heuristic_local_widening);
-    return h;
+    return TimeHeuristic(h, bound_if_on(), craft_, goal, dynamics_);
   }
   //! The admissible time bound the regularised objectives add.
   TimeBound time_bound(const GoalRegion& goal) const noexcept {
@@ -273,15 +317,19 @@ class RendezvousPlanner {
   DistanceHeuristic distance_heuristic(const GoalRegion& goal) const noexcept {
     MinDistanceOptions md;
     md.assume_aligned = settings_.heuristic_assume_aligned;
-    return DistanceHeuristic{BasicMinDistanceHeuristic<Dynamics>(craft_, goal, md, dynamics_),
-                             time_bound(goal), settings_.distance_time_weight_mps};
+    using Inner = typename DistanceHeuristic::BaseType;
+    return DistanceHeuristic(Inner{BasicMinDistanceHeuristic<Dynamics>(craft_, goal, md, dynamics_), time_bound(goal),
+                                   settings_.distance_time_weight_mps},
+                             bound_if_on(), craft_, goal, dynamics_);
   }
   DistanceCost distance_cost() const noexcept {
     return DistanceCost{PathLengthCost{}, settings_.distance_time_weight_mps};
   }
   FuelHeuristic fuel_heuristic(const GoalRegion& goal) const noexcept {
-    return FuelHeuristic{BasicMinFuelHeuristic<Dynamics, DeltaVNorm::L2>(goal, dynamics_),
-                         time_bound(goal), settings_.fuel_time_weight_mps2};
+    using Inner = typename FuelHeuristic::BaseType;
+    return FuelHeuristic(Inner{BasicMinFuelHeuristic<Dynamics, DeltaVNorm::L2>(goal, dynamics_), time_bound(goal),
+                               settings_.fuel_time_weight_mps2},
+                         bound_if_on(), craft_, goal, dynamics_);
   }
   FuelCost fuel_cost() const noexcept {
     return FuelCost{DeltaVL2Cost(craft_.mass_kg), settings_.fuel_time_weight_mps2};
@@ -340,6 +388,7 @@ class RendezvousPlanner {
   const char* invalid_ = "not configured";
   Active active_ = Active::None;
   Status last_status_ = Status::InvalidParameters;
+  std::shared_ptr<ObstacleBound> bound_;  //!< the obstacle-aware heuristic's field (shared with the sampler)
   std::unique_ptr<PlannerT<TimeHeuristic, ElapsedTimeCost>> time_;
   std::unique_ptr<PlannerT<DistanceHeuristic, DistanceCost>> dist_;
   std::unique_ptr<PlannerT<FuelHeuristic, FuelCost>> fuel_;

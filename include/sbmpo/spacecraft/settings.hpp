@@ -95,6 +95,13 @@ struct RendezvousSettings {
   //! Eq. (10): reject sampled vertices that approach their nearest obstacle faster than
   //! sqrt(2 a d), with a the deceleration every attitude can command.
   bool imminent_collision = true;
+  // ---- the obstacle-aware heuristic (guidance/obstacle_aware_heuristic.hpp, issue 23) ----
+  //! The heuristic becomes max(the objective's own, the bound from the shortest collision-free
+  //! path around the obstacles, computed on a grid at the start of each plan); false: exactly
+  //! the objective's own heuristic.
+  bool obstacle_bound = false;
+  double obstacle_bound_cell_m = 0.0;     //!< that grid's cell, m (0: automatic; else >= 0.05)
+  int obstacle_bound_max_cells = 262144;  //!< cap on its cells (about 14 bytes each), 8 to 2^26
 };
 
 }  // namespace sbmpo::spacecraft

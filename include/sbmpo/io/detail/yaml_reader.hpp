@@ -609,7 +609,8 @@ inline void read_planner(const Reader& rd, const Item& it, spacecraft::Rendezvou
                      "grid_coarsening_m", "max_grid_level", "heuristic_assume_aligned", "heuristic_local_widening",
                      "distance_time_weight_mps", "fuel_time_weight_mps2", "synchronize_axes",
                      "connect_max_distance_m", "cruise_speed_mps", "substeps",
-                     "max_angular_rate_deg_s"});
+                     "max_angular_rate_deg_s", "obstacle_bound", "obstacle_bound_cell_m",
+                     "obstacle_bound_max_cells"});
   if (const Item c = rd.child(it, "objective"); Reader::present(c)) {
     const std::string s = rd.choice(c, {"min_time", "min_distance", "min_fuel"});
     p.objective = s == "min_time" ? Objective::MinTime : s == "min_distance" ? Objective::MinDistance : Objective::MinFuel;
@@ -692,6 +693,11 @@ inline void read_planner(const Reader& rd, const Item& it, spacecraft::Rendezvou
     p.model.substeps = static_cast<int>(rd.integer(c, 1, 4096));
   if (const Item c = rd.child(it, "max_angular_rate_deg_s"); Reader::present(c))
     p.model.max_angular_rate_radps = rd.positive(c) * kDeg;
+  if (const Item c = rd.child(it, "obstacle_bound"); Reader::present(c)) p.obstacle_bound = rd.boolean(c);
+  if (const Item c = rd.child(it, "obstacle_bound_cell_m"); Reader::present(c))
+    p.obstacle_bound_cell_m = rd.non_negative(c);
+  if (const Item c = rd.child(it, "obstacle_bound_max_cells"); Reader::present(c))
+    p.obstacle_bound_max_cells = static_cast<int>(rd.integer(c, 8, 67108864));
   if (p.sampler == SamplerKind::CornersUniform && p.corner_samples > p.samples_per_expansion)
     rd.fail(child_path(it.path, "corner_samples"),
             "must not exceed samples_per_expansion (" + std::to_string(p.samples_per_expansion) +

@@ -20,8 +20,9 @@
 //!     distance)), in axes aligned with the largest box obstacle near the line (walls are then
 //!     cut along their faces), or with the start-goal line. Cells of side h: the size that puts
 //!     at least two cells across the thinnest large obstacle, inflated (a box whose middle edge
-//!     is 8 m or more: 0.45 x its inflated thickness; a sphere of 3 m or more, a cylinder 8 m
-//!     long and 1.5 m thick or more: 0.35 x the inflated radius; smaller ones do not set it),
+//!     is 8 m or more: 0.45 x its inflated thickness; a sphere of 15 m or more, a cylinder 8 m
+//!     long and 1.5 m thick or more: 0.35 x the inflated radius; smaller ones do not set it:
+//!     clutter of small spheres is what the base heuristic and the sampler already handle),
 //!     at least 0.5 m, and no more cells than max_cells (bounded memory and time). No such
 //!     obstacle near the line: no field (the heuristic is then the base one).
 //!  2. A cell is blocked when it lies wholly inside one inflated convex obstacle (sphere, box,
@@ -118,7 +119,7 @@ class ObstacleBound {
                         const ObstacleBoundOptions& o) {
     ready_ = false;
     if (!(o.max_cells >= 8 && o.max_cells <= (1 << 26))) return "obstacle_bound_max_cells";
-    if (!(o.cell_m >= 0.0) || !std::isfinite(o.cell_m)) return "obstacle_bound_cell_m";
+    if (!(o.cell_m == 0.0 || o.cell_m >= 0.05) || !std::isfinite(o.cell_m)) return "obstacle_bound_cell_m";
     if (!(o.pad_m >= 0.0) || !std::isfinite(o.pad_m) || !(o.pad_fraction >= 0.0) || !std::isfinite(o.pad_fraction))
       return "obstacle_bound_pad";
     opt_ = o;
@@ -196,26 +197,60 @@ class ObstacleBound {
     return lb > 0.0 ? lb : 0.0;
   }
 
-  //! The point `lookahead_m` along the lattice path from the cell of `r_m` toward the goal (or
-  //! the goal, if nearer): where the detour samples aim. False where the field has no path.
+  //! Where the detour samples aim (samplers.hpp): the farthest point of the lattice path from
+  //! the cell of `r_m` toward the goal, within `lookahead_m` along it, that `r_m` sees in a
+  //! straight line through free cells (the goal itself when the path ends first). False where
+  //! the field has no path.
   bool waypoint(const Eigen::Vector3d& r_m, double lookahead_m, Eigen::Vector3d& aim_m) const noexcept {
     int c[3];
     Eigen::Vector3d u;
     if (!cell_of(r_m, c, u) || !(lattice_.value(c[0], c[1], c[2]) < ObstacleLattice::kInf)) return false;
     const ObstacleLattice::Moves& mv = ObstacleLattice::moves();
     double walked = 0.0;
+    aim_m = centre(c);
     const int max_steps = 3 * (lattice_.n(0) + lattice_.n(1) + lattice_.n(2));
     for (int s = 0; s < max_steps && walked < lookahead_m; ++s) {
       const std::uint8_t p = lattice_.parent(c[0], c[1], c[2]);
       if (p == ObstacleLattice::kNoParent) {  // the goal's cell
-        aim_m = goal_;
+        if (visible(u, (axes_.transpose() * (goal_ - lo_)) * inv_h_)) aim_m = goal_;
         return true;
       }
       for (int a = 0; a < 3; ++a) c[a] += mv.d[p][a];
       walked += h_ * mv.len[p];
+      if (s % 2 == 1 || walked >= lookahead_m) {
+        if (!visible(u, Eigen::Vector3d(c[0] + 0.5, c[1] + 0.5, c[2] + 0.5))) return true;
+        aim_m = centre(c);
+      }
     }
-    aim_m = centre(c);
     return true;
+  }
+
+  //! Whether the segment between two points (cell units) crosses only free cells of the box.
+  bool visible(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const noexcept {
+    // Amanatides-Woo traversal of the cells the segment passes through.
+    int c[3], step[3];
+    double t_max[3], t_delta[3];
+    const Eigen::Vector3d d = b - a;
+    for (int k = 0; k < 3; ++k) {
+      c[k] = static_cast<int>(std::floor(a[k]));
+      step[k] = d[k] > 0.0 ? 1 : -1;
+      if (d[k] == 0.0) {
+        t_max[k] = t_delta[k] = std::numeric_limits<double>::infinity();
+      } else {
+        const double edge = d[k] > 0.0 ? c[k] + 1.0 : c[k];
+        t_max[k] = (edge - a[k]) / d[k];
+        t_delta[k] = 1.0 / std::fabs(d[k]);
+      }
+    }
+    const int limit = 3 * (lattice_.n(0) + lattice_.n(1) + lattice_.n(2));
+    for (int s = 0; s < limit; ++s) {
+      if (!lattice_.in_box(c[0], c[1], c[2]) || lattice_.blocked(c[0], c[1], c[2])) return false;
+      const int k = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+      if (t_max[k] > 1.0) return true;
+      c[k] += step[k];
+      t_max[k] += t_delta[k];
+    }
+    return false;
   }
 
   //! The grid's axes (columns, target frame) and its corner (m): for tests and plots.
@@ -256,7 +291,7 @@ class ObstacleBound {
           it.face_m2 = s[1] * s[2];
           if (s[1] >= 8.0) it.need_cell_m = 0.45 * (s[0] + 2.0 * rho);
         } else if constexpr (std::is_same_v<G, obstacles::SphereGeometry>) {
-          if (spec.radius_m >= 3.0) it.need_cell_m = 0.35 * (spec.radius_m + rho);
+          if (spec.radius_m >= 15.0) it.need_cell_m = 0.35 * (spec.radius_m + rho);
         } else {
           if (spec.length_m >= 8.0 && spec.radius_m >= 1.5) it.need_cell_m = 0.35 * (spec.radius_m + rho);
         }
@@ -331,10 +366,11 @@ class ObstacleBound {
     double need = std::numeric_limits<double>::infinity();
     for (const Item& it : items_)
       if (it.need_cell_m > 0.0 && it.bounds.overlaps(region)) need = std::min(need, it.need_cell_m);
-    if (opt_.cell_m > 0.0) need = opt_.cell_m;
-    if (!std::isfinite(need)) return;  // nothing big enough to matter here
+    if (opt_.cell_m > 0.0) need = opt_.cell_m;  // a given cell: a field even among small obstacles
+    if (!std::isfinite(need)) return;          // nothing big enough to matter here
+    need = std::max(need, opt_.cell_m > 0.0 ? 0.0 : 0.5);
     const double cap_cells = static_cast<double>(opt_.max_cells);
-    double h = std::max({need, 0.5, std::cbrt(ext.prod() / cap_cells)});
+    double h = std::max(need, std::cbrt(ext.prod() / cap_cells));
     int n[3] = {0, 0, 0};
     for (int guard = 0; guard < 200; ++guard) {
       for (int a = 0; a < 3; ++a) n[a] = std::max(3, static_cast<int>(std::ceil(ext[a] / h)));

@@ -37,6 +37,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -47,6 +48,7 @@
 #include "sbmpo/spacecraft/attitude.hpp"
 #include "sbmpo/spacecraft/dynamics/free_space.hpp"
 #include "sbmpo/spacecraft/goal.hpp"
+#include "sbmpo/spacecraft/guidance/obstacle_bound.hpp"
 #include "sbmpo/spacecraft/params.hpp"
 #include "sbmpo/spacecraft/settings.hpp"
 #include "sbmpo/spacecraft/state.hpp"
@@ -125,8 +127,35 @@ class BasicGuidanceLaws {
     const Eigen::Vector3d ref =
         std::fabs(e.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
     const Eigen::Vector3d a = e.cross(ref).normalized(), c = e.cross(a);
-    const Eigen::Vector3d aim =
-        h.center_m + (1.25 * h.radius_m + 1.0) * (std::cos(angle_rad) * a + std::sin(angle_rad) * c);
+    return steer_via(x, dt, h.center_m + (1.25 * h.radius_m + 1.0) * (std::cos(angle_rad) * a + std::sin(angle_rad) * c));
+  }
+
+  //! The geometric path the detours follow (obstacle_bound.hpp; shared, read-only here), or
+  //! nullptr. No allocation.
+  void set_path_field(std::shared_ptr<const ObstacleBound> field) noexcept { field_ = std::move(field); }
+  //! The next waypoint of that path from x (ObstacleBound::waypoint, within `lookahead_m`);
+  //! false when there is no path field, or x is outside it.
+  bool path_waypoint(const State& x, double lookahead_m, Eigen::Vector3d& aim_m) const noexcept {
+    return field_ && field_->ready() && field_->waypoint(x.segment<3>(kPos), lookahead_m, aim_m);
+  }
+  //! A detour along the geometric path: toward `waypoint_m`, offset across the line to it by
+  //! `ring_m` at angle `angle_rad` (0: the waypoint itself).
+  Control along_path(const State& x, double dt, const Eigen::Vector3d& waypoint_m, double ring_m,
+                     double angle_rad) const noexcept {
+    if (!(ring_m > 0.0)) return steer_via(x, dt, waypoint_m);
+    const Eigen::Vector3d d = waypoint_m - x.segment<3>(kPos);
+    const double dn = d.norm();
+    if (!(dn > 1e-6)) return steer_via(x, dt, waypoint_m);
+    const Eigen::Vector3d e = d / dn;
+    const Eigen::Vector3d ref = std::fabs(e.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d a = e.cross(ref).normalized(), c = e.cross(a);
+    return steer_via(x, dt, waypoint_m + ring_m * (std::cos(angle_rad) * a + std::sin(angle_rad) * c));
+  }
+
+  //! Fly toward `aim` with the speed that still stops (or reaches the goal speed) over the path
+  //! through the aim to the goal; the attitude law of the straight-line sample.
+  Control steer_via(const State& x, double dt, const Eigen::Vector3d& aim) const noexcept {
+    const Eigen::Vector3d r = x.segment<3>(kPos);
     Control u = control(x, dt, GuidanceLaw::StraightLine, 1.0);  // the attitude law, and a default
     const Eigen::Vector3d to_aim = aim - r;
     const double la = to_aim.norm();
@@ -262,6 +291,7 @@ class BasicGuidanceLaws {
   Dynamics dynamics_{};
   GoalRegion goal_{};
   std::vector<Hint> hints_;
+  std::shared_ptr<const ObstacleBound> field_;
 };
 
 using GuidanceLaws = BasicGuidanceLaws<FreeSpace>;
@@ -278,6 +308,15 @@ struct SamplerOptions {
   double max_step_s = 5.0;     //!< longest edge, s
   double min_step_s = 5.0;     //!< shortest edge, s
   double step_fraction = 0.0;  //!< dt = clamp(step_fraction × time to go, min, max); 0: max_step_s
+  //! With a path field (set_path_field: the obstacle bound's lattice path), this many of the
+  //! detours aim along the path: at its next waypoint seen from the vertex (at most
+  //! path_lookahead_m along it), then on a ring around it of path_ring_fraction x its distance.
+  int path_samples = 4;
+  double path_lookahead_m = 40.0;
+  double path_ring_fraction = 0.15;
+  //! With a path field, unless the path's waypoint is the goal itself: the first two guided
+  //! samples (the objective's own laws toward the goal) aim at the waypoint instead.
+  bool follow_path = true;
 };
 
 //! The sampler of the rendezvous facade (file comment); meets the Sampler interface of
@@ -295,6 +334,8 @@ class BasicRendezvousSampler {
         corners_(make_corners(p)) {}
 
   void set_goal(const GoalRegion& g) noexcept { laws_.set_goal(g); }
+  //! The geometric path the detours follow (BasicGuidanceLaws::set_path_field).
+  void set_path_field(std::shared_ptr<const ObstacleBound> field) noexcept { laws_.set_path_field(std::move(field)); }
   void set_obstacle_hints(const std::vector<GuidanceHint>& hints) {
     std::vector<typename BasicGuidanceLaws<Dynamics>::Hint> h;
     h.reserve(hints.size());
@@ -317,21 +358,32 @@ class BasicRendezvousSampler {
 
   void operator()(const State& x, std::uint32_t node, int k, int n, Control& out,
                   double& dt_s) noexcept {
-    if (k == 0 || node != last_node_) {  // one schedule per expansion
+    if (k == 0 || node != last_node_) {  // one schedule (and one path waypoint) per expansion
       last_node_ = node;
       last_dt_ = step_s(x);
+      has_waypoint_ = opt_.guided > 2 && laws_.path_waypoint(x, opt_.path_lookahead_m, waypoint_);
+      // The path bends (or goes on) before the goal: the own laws follow it too.
+      follow_path_ = has_waypoint_ && opt_.follow_path && (waypoint_ - laws_.goal().position_m).squaredNorm() > 1e-6;
     }
     dt_s = last_dt_;
     if (k < opt_.guided) {
-      if (k < 2) {
+      constexpr double kTwoPi = 6.283185307179586;
+      if (k < 2 && follow_path_) {
+        out = laws_.along_path(x, dt_s, waypoint_, 0.0, 0.0);
+      } else if (k < 2) {
         const GuidanceLaw other = opt_.law == GuidanceLaw::PerAxisBangBang
                                       ? GuidanceLaw::StraightLine
                                       : GuidanceLaw::PerAxisBangBang;
         out = laws_.control(x, dt_s, k == 1 ? other : opt_.law, 1.0);
+      } else if (has_waypoint_ && k < 2 + path_samples()) {
+        // Along the geometric path: its waypoint, then a ring around it.
+        const int j = k - 2, m = path_samples() - 1;
+        const double ring = j == 0 ? 0.0 : opt_.path_ring_fraction * (waypoint_ - x.segment<3>(kPos)).norm();
+        out = laws_.along_path(x, dt_s, waypoint_, ring, m > 0 ? kTwoPi * (j - 1) / m : 0.0);
       } else {
-        constexpr double kTwoPi = 6.283185307179586;
-        const int m = opt_.guided - 2;
-        const double angle = kTwoPi * static_cast<double>(k - 2) / static_cast<double>(m);
+        const int first = has_waypoint_ ? 2 + path_samples() : 2;
+        const int m = opt_.guided - first;
+        const double angle = kTwoPi * static_cast<double>(k - first) / static_cast<double>(m);
         out = laws_.detour(x, dt_s, opt_.aim_offset, angle);
       }
       return;
@@ -384,6 +436,9 @@ class BasicRendezvousSampler {
     return out;
   }
 
+  //! How many detour samples follow the path field when it has a waypoint.
+  int path_samples() const noexcept { return std::min(opt_.path_samples, opt_.guided - 2); }
+
   SamplerOptions opt_;
   BasicGuidanceLaws<Dynamics> laws_;
   UniformBoxSampler<Control> uniform_;
@@ -391,6 +446,8 @@ class BasicRendezvousSampler {
   std::vector<Control> corners_;
   std::uint32_t last_node_ = 0xFFFFFFFFu;
   double last_dt_ = 0.0;
+  bool has_waypoint_ = false, follow_path_ = false;
+  Eigen::Vector3d waypoint_ = Eigen::Vector3d::Zero();
 };
 
 using RendezvousSampler = BasicRendezvousSampler<FreeSpace>;
