@@ -27,6 +27,15 @@ Families (goal at the target origin unless stated; distances are start to goal):
                                           0.01 deg/s: scenarios.hpp docking_tolerance())
   hcw_min_time, hcw_min_distance          HCW at 400 km, 0-12 spheres (the paper's clutter
                                           rule), starts at 100-220 m; the same layouts
+  wall_series                             2-3 parallel walls, 10 m gaps staggered (one on the
+                                          line, the others 12-20 m off it); min_time for NN % 4
+                                          in {0, 1}, min_distance otherwise
+  tunnel_bent                             a dog-leg 6 m tunnel (along, 10-16 m sideways, along)
+                                          through a wall at its entry
+  station_far_port                        the station, the goal 4-6 m off the core's far face
+  hcw_detours                             under HCW at 400 km: an off-line wall gap, a tunnel,
+                                          the far-side port in turn; min_time, then
+                                          min_distance, every three
 Families with structures (walls, stations, tunnel) alternate min_time (even NN) and
 min_distance (odd NN); the others use min_time unless named.
 """
@@ -291,9 +300,10 @@ def fam_wall(g, k, off_line):
     return s
 
 
-def station_parts(fr, core_c):
+def station_parts(fr, core_c, far_module=True):
     """A station: a 6 x 6 x 10 m core box, a 40 m truss cylinder along local y through it,
-    two module cylinders along local x, and two 12 x 6 m panels at the truss ends."""
+    two module cylinders along local x (the +x one left out without far_module), and two
+    12 x 6 m panels at the truss ends."""
     cx, cy, cz = core_c
     parts = [box(fr.p([cx, cy, cz]), [6.0, 6.0, 10.0], fr.euler),
              cylinder(fr.p([cx, cy, cz]), 0.8, 40.0, fr.compose([0.0, 0.0, 90.0])),  # z -> y
@@ -301,6 +311,8 @@ def station_parts(fr, core_c):
              cylinder(fr.p([cx + 7.0, cy, cz + 2.0]), 1.5, 6.0, fr.compose([0.0, 90.0, 0.0])),
              box(fr.p([cx, cy - 20.0, cz]), [0.2, 6.0, 12.0], fr.euler),
              box(fr.p([cx, cy + 20.0, cz]), [0.2, 6.0, 12.0], fr.euler)]
+    if not far_module:
+        del parts[3]
     return parts
 
 
@@ -342,6 +354,109 @@ def fam_tunnel(g, k):
         s.obstacles.append(box(fr.p([mid, cy, cz]), [length, ly, lz], fr.euler))
     s.obstacles += wall_boxes(fr, entry_x - 0.5, half, (0.0, 0.0), gap + 2 * thick)
     s.objective = "min_time" if k % 2 == 0 else "min_distance"
+    return s
+
+
+def tube_boxes(fr, x0, x1, cy, cz, inner=6.0, thick=1.0, open_sides=()):
+    """A square tube along local x from x0 to x1 around (cy, cz): its four walls, each a box
+    (thickness `thick`, the corners overlapping). open_sides: of "+y", "-y", "+z", "-z", walls
+    left out (where another tube joins)."""
+    o = inner / 2.0 + thick / 2.0
+    out = []
+    for side, (dy, dz, ly, lz) in (("+y", (o, 0.0, thick, inner + 2 * thick)), ("-y", (-o, 0.0, thick, inner + 2 * thick)),
+                                   ("+z", (0.0, o, inner, thick)), ("-z", (0.0, -o, inner, thick))):
+        if side in open_sides:
+            continue
+        out.append(box(fr.p([(x0 + x1) / 2.0, cy + dy, cz + dz]), [x1 - x0, ly, lz], fr.euler))
+    return out
+
+
+def fam_wall_series(g, k):
+    """Two or three parallel walls between start and goal, each with a 10 m gap, the gaps
+    staggered (one on the line, the others 12-20 m off it): the path zig-zags through them."""
+    fr = Frame(g)
+    n = 2 + (k % 2)
+    dist = g.u(90.0, 150.0)
+    half = g.u(30.0, 40.0)
+    xs = sorted(-g.u(0.2, 0.8) * dist for _ in range(n))
+    while any(b - a < 12.0 for a, b in zip(xs, xs[1:])):
+        xs = sorted(-g.u(0.2, 0.8) * dist for _ in range(n))
+    s = Scenario("", ["%d walls in series (1 m thick, %.0f m half-width, 10 m gaps) on the %.1f m line:" % (n, half, dist),
+                      "at %s m from the goal; layout rotated by %s deg about the goal" %
+                      (", ".join("%.1f" % -x for x in xs), vec(fr.euler))])
+    s.start = {"position": fr.p([-dist, g.u(-2, 2), g.u(-2, 2)]), "euler": g.euler_deg()}
+    on = g.i(0, n - 1)
+    for i, x in enumerate(xs):
+        if i == on:
+            gc = (g.u(-1.0, 1.0), g.u(-1.0, 1.0))
+        else:
+            a, r = g.u(0, 2 * math.pi), g.u(12.0, 20.0)
+            gc = (r * math.cos(a), r * math.sin(a))
+        s.obstacles += wall_boxes(fr, x, half, gc, 10.0)
+    s.objective = "min_time" if k % 4 < 2 else "min_distance"
+    return s
+
+
+def fam_tunnel_bent(g, k):
+    """A dog-leg tunnel (6 m square): along the line, then sideways by 10-16 m, then along the
+    line again to its exit, through a wall at its entry; the goal past the exit."""
+    fr = Frame(g)
+    la, lc = g.u(12.0, 20.0), g.u(8.0, 14.0)
+    shift = g.u(10.0, 16.0) * (1 if g.r.random() < 0.5 else -1)
+    exit_x = -g.u(10.0, 15.0)
+    x1 = exit_x - lc            # the second bend (end of the sideways leg)
+    x0 = x1 - la                # the entry
+    dist = -x0 + g.u(20.0, 50.0)
+    half = g.u(30.0, 40.0)
+    s = Scenario("", ["a dog-leg 6 m tunnel: %.1f m along the line, %.1f m sideways, %.1f m along it again;" % (la, shift, lc),
+                      "start %.1f m out; layout rotated by %s deg about the goal" % (dist, vec(fr.euler))])
+    s.start = {"position": fr.p([-dist, g.u(-1, 1), g.u(-1, 1)]), "euler": g.euler_deg()}
+    side = "+y" if shift > 0 else "-y"
+    other = "-y" if shift > 0 else "+y"
+    # leg A: local x in [x0, x1], around (0, 0); its far end closed, its side open at the end
+    s.obstacles += tube_boxes(fr, x0, x1 - 6.0, 0.0, 0.0)
+    s.obstacles += tube_boxes(fr, x1 - 6.0, x1, 0.0, 0.0, open_sides=(side,))
+    s.obstacles.append(box(fr.p([x1 + 0.5, 0.0, 0.0]), [1.0, 8.0, 8.0], fr.euler))  # A's end cap
+    # leg B: sideways (local y), x in [x1 - 6, x1], from y = 0 to y = shift
+    lo, hi = (3.0, shift - 3.0) if shift > 0 else (shift + 3.0, -3.0)
+    cyb, lyb = (lo + hi) / 2.0, hi - lo
+    for dx in (-3.5, 3.5):
+        s.obstacles.append(box(fr.p([x1 - 3.0 + dx, cyb, 0.0]), [1.0, lyb, 8.0], fr.euler))
+    for dz in (-3.5, 3.5):
+        s.obstacles.append(box(fr.p([x1 - 3.0, cyb, dz]), [8.0, lyb, 1.0], fr.euler))
+    # leg C: along x from x1 - 6 to exit_x around (shift, 0), open toward B at its start
+    s.obstacles += tube_boxes(fr, x1 - 6.0, x1, shift, 0.0, open_sides=(other,))
+    s.obstacles.append(box(fr.p([x1 - 6.5, shift, 0.0]), [1.0, 8.0, 8.0], fr.euler))  # C's back cap
+    s.obstacles += tube_boxes(fr, x1, exit_x, shift, 0.0)
+    s.obstacles += wall_boxes(fr, x0 - 0.5, half, (0.0, 0.0), 8.0)
+    s.objective = "min_time" if k % 2 == 0 else "min_distance"
+    return s
+
+
+def fam_station_far_port(g, k):
+    """The station of station_behind with the goal at a port on the core's far face (4-6 m
+    off it, on the side away from the start): the approach must go round the station."""
+    fr = Frame(g)
+    dist = g.u(60.0, 150.0)
+    core = [-g.u(4.0, 6.0) - 3.0, g.u(-1.0, 1.0), g.u(-1.0, 1.0)]   # far face 4-6 m from the goal
+    start_local = [-dist, g.u(-0.1, 0.1) * dist, g.u(-0.1, 0.1) * dist]
+    s = Scenario("", ["station of boxes and cylinders, goal at a port %.1f m off the core's far face" % (-core[0] - 3.0),
+                      "start %.1f m out on the near side; layout rotated by %s deg about the goal" % (dist, vec(fr.euler))])
+    s.start = {"position": fr.p(start_local), "euler": g.euler_deg()}
+    s.obstacles = station_parts(fr, core, far_module=False)  # the port's side is clear
+    s.objective = "min_time" if k % 2 == 0 else "min_distance"
+    return s
+
+
+def fam_hcw_detours(g, k):
+    """Under HCW at 400 km: a wall with an off-line gap, a straight tunnel, or the far-side
+    port, in turn; both objectives."""
+    kind = k % 3
+    make = (lambda: fam_wall(g, 1, True), lambda: fam_tunnel(g, 0), lambda: fam_station_far_port(g, 0))[kind]
+    s = make()
+    s.comment = ["HCW at 400 km; " + s.comment[0]] + s.comment[1:]
+    s.dynamics = "{model: hcw, orbit_altitude_km: 400}"
+    s.objective = "min_time" if (k // 3) % 2 == 0 else "min_distance"
     return s
 
 
@@ -456,6 +571,11 @@ FAMILIES = [
     ("docking", None, fam_docking),
     ("hcw_min_time", "hcw", lambda g, k: fam_hcw(g, k, "min_time")),
     ("hcw_min_distance", "hcw", lambda g, k: fam_hcw(g, k, "min_distance")),
+    # issue 23: detours around big obstacles
+    ("wall_series", None, fam_wall_series),
+    ("tunnel_bent", None, fam_tunnel_bent),
+    ("station_far_port", None, fam_station_far_port),
+    ("hcw_detours", None, fam_hcw_detours),
 ]
 
 
