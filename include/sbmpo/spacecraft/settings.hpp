@@ -97,9 +97,10 @@ struct RendezvousSettings {
   bool imminent_collision = true;
   // ---- the obstacle-aware heuristic (guidance/obstacle_aware_heuristic.hpp, issue 23) ----
   //! The heuristic becomes max(the objective's own, the bound from the shortest collision-free
-  //! path around the obstacles, computed on a grid at the start of each plan); false: exactly
-  //! the objective's own heuristic.
-  bool obstacle_bound = false;
+  //! path around the obstacles, computed on a grid at the start of each plan), and the detour
+  //! samples follow that path; false: exactly the objective's own heuristic and samples. Only
+  //! large obstacles build a grid (obstacle_bound.hpp): without one, plans are as with false.
+  bool obstacle_bound = true;
   double obstacle_bound_cell_m = 0.0;     //!< that grid's cell, m (0: automatic; else >= 0.05)
   int obstacle_bound_max_cells = 262144;  //!< cap on its cells (about 14 bytes each), 8 to 2^26
 };
