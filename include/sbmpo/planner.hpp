@@ -339,6 +339,7 @@ class Planner {
     s_.w_final = p.final_weight < s_.w ? p.final_weight : s_.w;
     sampler_.reset(p.seed);
     if constexpr (detail::has_reset<Connector>::value) connector_.reset(p.seed);
+    if constexpr (detail::has_prepare<Heuristic, State>::value) heuristic_.prepare(start);
     grid_.clear();
     open_.clear();
     incumbent_ = Incumbent{};
