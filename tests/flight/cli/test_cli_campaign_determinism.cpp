@@ -74,11 +74,12 @@ std::map<std::string, std::string> runs_table(const fs::path& file) {
   return rows;
 }
 
-//! The summary without its clock measurements.
+//! The summary without its clock measurements (runs_csv_fnv1a64 is the digest of a runs.csv that
+//! holds the latency columns; runs_table compares its rows without them).
 nlohmann::json summary(const fs::path& file) {
   nlohmann::json j = nlohmann::json::parse(slurp(file.string()));
   for (const char* k : {"wall_time_s", "jobs", "replan_latency_s", "initial_plan_latency_s", "replan_cycle_cpu_s",
-                        "cycle_cpu_s"})
+                        "cycle_cpu_s", "nominal_plan_latency_s", "runs_csv_fnv1a64"})
     j.erase(k);
   return j;
 }

@@ -111,9 +111,9 @@ class GaussMarkovNavigation {
   //! A new run: reseed, draw the bias and the first Gauss-Markov sample.
   void reset(std::uint64_t seed) noexcept {
     rng_.seed(seed);
-    for (int i = 0; i < 12; ++i) bias_[i] = channel_[i].sigma * spacecraft::detail::closed_loop::gaussian(rng_);
+    for (int i = 0; i < 12; ++i) bias_[i] = channel_[i].sigma * spacecraft::gaussian(rng_);
     if (!opt_.bias) bias_.setZero();
-    for (int i = 0; i < 12; ++i) markov_[i] = channel_[i].sigma * spacecraft::detail::closed_loop::gaussian(rng_);
+    for (int i = 0; i < 12; ++i) markov_[i] = channel_[i].sigma * spacecraft::gaussian(rng_);
     started_ = false;
     last_t_ = 0.0;
   }
@@ -122,7 +122,7 @@ class GaussMarkovNavigation {
   const NavigationError& sample(double t_s) noexcept {
     if (started_) {
       const double dt = t_s > last_t_ ? t_s - last_t_ : 0.0;
-      for (int i = 0; i < 12; ++i) markov_[i] = channel_[i].step(markov_[i], dt, spacecraft::detail::closed_loop::gaussian(rng_));
+      for (int i = 0; i < 12; ++i) markov_[i] = channel_[i].step(markov_[i], dt, spacecraft::gaussian(rng_));
       if (t_s > last_t_) last_t_ = t_s;
     } else {
       started_ = true;
@@ -134,7 +134,7 @@ class GaussMarkovNavigation {
 
   State estimate(const State& truth, double t_s) noexcept {
     const NavigationError& e = sample(t_s);
-    return spacecraft::detail::closed_loop::perturb(truth, e.segment<3>(0), e.segment<3>(3), e.segment<3>(6), e.segment<3>(9));
+    return spacecraft::perturb_state(truth, e.segment<3>(0), e.segment<3>(3), e.segment<3>(6), e.segment<3>(9));
   }
 
   const NavigationError& error() const noexcept { return error_; }  //!< the last sample's

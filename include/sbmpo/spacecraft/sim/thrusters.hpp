@@ -116,7 +116,7 @@ class ThrusterActuator {
   Pieces apply(const Control& commanded_body, double period_s) noexcept {
     Pieces out;
     Eigen::Vector3d w;
-    for (int k = 0; k < 3; ++k) w[k] = opt_.noise * spacecraft::detail::closed_loop::gaussian(rng_);
+    for (int k = 0; k < 3; ++k) w[k] = opt_.noise * spacecraft::gaussian(rng_);
     if (!(period_s > 0.0) || !std::isfinite(period_s)) return out;
     if (opt_.min_impulse_Ns <= 0.0) {  // throttle
       Control a = commanded_body;
