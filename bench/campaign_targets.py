@@ -36,9 +36,9 @@ CAMPAIGNS = [
 
 
 def fmt_ms(spread):
-    if not isinstance(spread, dict) or spread.get("p50") is None:
+    if not isinstance(spread, dict) or spread.get("median") is None:
         return "n/a"
-    return "%.1f / %.1f" % (1e3 * spread["p50"], 1e3 * spread["p99"])
+    return "%.1f / %.1f" % (1e3 * spread["median"], 1e3 * spread["p99"])
 
 
 def main():
