@@ -165,7 +165,8 @@ TEST_P(ExampleRoundTrip, ReplayReproducesRowsAndReachesGoal) {
 
 INSTANTIATE_TEST_SUITE_P(
     Examples, ExampleRoundTrip,
-    ::testing::Values(Example{"minimal.yaml", 0, ""}, Example{"paper-cluttered.yaml", 0, ""},
+    ::testing::Values(Example{"minimal.yaml", 0, ""}, Example{"minimal-min-propellant.yaml", 0, ""},
+                      Example{"paper-cluttered.yaml", 0, ""},
                       Example{"paper-uncluttered.yaml", 0, ""},
                       Example{"paper-uncluttered-docking.yaml", 0, ""},
                       Example{"docking-box-target.yaml", 0, ""},

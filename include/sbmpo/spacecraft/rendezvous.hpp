@@ -388,7 +388,8 @@ class RendezvousPlanner {
   //! sub-steps (limits::kMaxModelSubsteps).
   static const char* library_limits_violation(const RendezvousSettings& s) noexcept {
     const auto finite_nonneg = [](double v) { return v >= 0.0 && std::isfinite(v); };
-    if (s.objective != Objective::MinTime && s.objective != Objective::MinDistance && s.objective != Objective::MinFuel)
+    if (s.objective != Objective::MinTime && s.objective != Objective::MinDistance && s.objective != Objective::MinFuel &&
+        s.objective != Objective::MinPropellant)
       return "objective";
     if (!finite_nonneg(s.distance_time_weight_mps)) return "distance_time_weight_mps";
     if (!finite_nonneg(s.fuel_time_weight_mps2)) return "fuel_time_weight_mps2";
