@@ -16,6 +16,8 @@
 //! | kMaxPassiveSafetyHorizon_s | 1e6 s | approach.passive_safety.horizon_s | about 180 LEO orbits; the decision's work is metered anyway |
 //! | kMaxDriftEvaluations | 16384 | drift evaluations of one passive-safety decision | about 1 ms per state check; beyond it the state counts as unsafe |
 //! | kMaxDriftReportSamples | 65536 | samples of the reported passive-safety margin | about 4 ms per reported state |
+//! | kMinMeanMotion_radps | 1e-6 rad/s | HCW mean motion | a 73-day orbit, far beyond GEO (7.3e-5); below it (a denormal, say) the connection's closed forms lose their precision |
+//! | kMaxMeanMotion_radps | 0.01 rad/s (inclusive) | HCW mean motion | faster than a 10-minute orbit is no Earth orbit |
 //! | kMaxModelSubsteps | 4096 | RK4 sub-steps of one planning edge (model.substeps) | the rotation rule's own cap in substeps_for; one edge then costs about 0.5 ms |
 
 namespace sbmpo::spacecraft::limits {
@@ -27,6 +29,11 @@ inline constexpr int kMaxTruthSubsteps = 1 << 20;
 inline constexpr long long kMaxSimulationSteps = 10000000;
 inline constexpr int kMaxCampaignRuns = 1000000;
 inline constexpr int kMaxModelSubsteps = 4096;
+inline constexpr double kMinMeanMotion_radps = 1e-6;
+inline constexpr double kMaxMeanMotion_radps = 0.01;
+
+//! True when n is a mean motion HCW accepts: finite, kMinMeanMotion_radps <= n <= kMaxMeanMotion_radps.
+inline constexpr bool mean_motion_ok(double n) noexcept { return n >= kMinMeanMotion_radps && n <= kMaxMeanMotion_radps; }
 inline constexpr double kMaxPassiveSafetyHorizon_s = 1e6;
 inline constexpr int kMaxDriftEvaluations = 16384;
 inline constexpr int kMaxDriftReportSamples = 65536;

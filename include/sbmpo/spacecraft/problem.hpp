@@ -23,6 +23,7 @@
 #include "sbmpo/spacecraft/attitude.hpp"
 #include "sbmpo/spacecraft/constraints/approach.hpp"
 #include "sbmpo/spacecraft/constraints/obstacles/kinds.hpp"
+#include "sbmpo/spacecraft/limits.hpp"
 #include "sbmpo/spacecraft/goal.hpp"
 #include "sbmpo/spacecraft/params.hpp"
 #include "sbmpo/spacecraft/settings.hpp"
@@ -41,9 +42,7 @@ struct DynamicsChoice {
 
   const char* validate() const noexcept {
     if (model == Model::Hcw) {
-      if (!(mean_motion_radps > 0.0) || !std::isfinite(mean_motion_radps) ||
-          mean_motion_radps > 0.01)  // faster than a 10-minute orbit is no Earth orbit
-        return "mean_motion_rad_s";
+      if (!limits::mean_motion_ok(mean_motion_radps)) return "mean_motion_rad_s";  // limits.hpp
     }
     return nullptr;
   }

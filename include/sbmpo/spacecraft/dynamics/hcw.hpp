@@ -29,6 +29,7 @@
 
 #include "sbmpo/spacecraft/attitude.hpp"
 #include "sbmpo/spacecraft/dynamics/dynamics.hpp"
+#include "sbmpo/spacecraft/limits.hpp"
 
 namespace sbmpo::spacecraft {
 
@@ -93,11 +94,11 @@ struct Hcw {
     return Hcw(std::sqrt(kEarthMuKm3ps2 / (a_km * a_km * a_km)), gravity_gradient_in);
   }
 
-  //! nullptr, or "mean_motion_rad_s" unless 0 < n <= 0.01 rad/s and finite (faster than a
-  //! ten-minute orbit is no Earth orbit; the same rule as DynamicsChoice::validate()).
+  //! nullptr, or "mean_motion_rad_s" unless 1e-6 <= n <= 0.01 rad/s (limits::mean_motion_ok;
+  //! the same rule as DynamicsChoice::validate()).
   const char* validate() const noexcept {
     const double n = mean_motion_radps;
-    if (!(n > 0.0) || !std::isfinite(n) || n > 0.01) return "mean_motion_rad_s";
+    if (!limits::mean_motion_ok(n)) return "mean_motion_rad_s";
     return nullptr;
   }
 
