@@ -152,7 +152,7 @@ TEST(ScenarioParser, DynamicsFreeSpaceAndHcw) {
   EXPECT_EQ(error_of(kSG + "dynamics: {model: free_space, gravity_gradient: true}\n"),
             "s.yaml: dynamics.gravity_gradient: applies only with model: hcw");
   EXPECT_EQ(error_of(kSG + "dynamics: {model: hcw, mean_motion_rad_s: 0.5}\n"),
-            "s.yaml: dynamics.mean_motion_rad_s: must be a positive orbital rate below 0.01 rad/s");
+            "s.yaml: dynamics.mean_motion_rad_s: must be an orbital rate in [1e-6, 0.01] rad/s");
   EXPECT_EQ(error_of(kSG + "dynamics: {model: hcw, orbit_altitude_km: -7000}\n"),
             "s.yaml: dynamics.orbit_altitude_km: must be in (0, 1e6] km above the Earth's equatorial radius, got -7000");
   EXPECT_EQ(error_of(kSG + "dynamics: {modle: hcw}\n"),

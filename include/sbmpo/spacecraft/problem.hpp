@@ -178,7 +178,7 @@ inline ProblemError Problem::validate() const {
   if (!finite_positive(tol.angular_velocity_radps))
     return bad("goal.tolerance.angular_velocity_deg_s", "must be positive");
   if (const char* f = dynamics.validate())
-    return bad(std::string("dynamics.") + f, "must be a positive orbital rate below 0.01 rad/s");
+    return bad(std::string("dynamics.") + f, "must be an orbital rate in [1e-6, 0.01] rad/s");
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
     const Obstacle& o = obstacles[i];
     const char* f = std::visit([](const auto& s) noexcept { return s.validate(); }, o.shape);
