@@ -57,7 +57,7 @@ void advance_seconds(benchmark::State& state, Plant& p) {
 }
 
 void BM_ModelPlantHcw1s(benchmark::State& state) {
-  sim::ModelPlant<sc::Hcw> p(sc::SpacecraftParams{}, sc::ModelOptions{}, kHcw, 4);
+  sc::ModelPlant<sc::Hcw> p(sc::SpacecraftParams{}, sc::ModelOptions{}, kHcw, 4);
   advance_seconds(state, p);
 }
 BENCHMARK(BM_ModelPlantHcw1s);
@@ -87,7 +87,11 @@ void BM_ThrusterApply(benchmark::State& state) {
   o.noise = 0.02;
   sim::ThrusterActuator act(o, sc::SpacecraftParams{}, 1);
   const sc::Control u = command();
-  for (auto _ : state) benchmark::DoNotOptimize(act.apply(u, 1.0));
+  sc::ActuatorPiece pieces[sc::kMaxActuatorPieces];
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(act.apply(u, 1.0, pieces));
+    benchmark::DoNotOptimize(pieces);
+  }
 }
 BENCHMARK(BM_ThrusterApply);
 
@@ -118,8 +122,9 @@ void BM_FlyPeriodTwoBodyJ2Pwm(benchmark::State& state) {
   const sc::Control u = command();
   p.reset(start(), 0.0);
   int k = 0;
+  sc::ActuatorPiece pieces[sc::kMaxActuatorPieces];
   for (auto _ : state) {
-    benchmark::DoNotOptimize(sim::fly_period(p, act, u, 1.0));
+    benchmark::DoNotOptimize(sim::fly_period(p, act, u, 1.0, pieces));
     if (++k == 600) {
       state.PauseTiming();
       p.reset(start(), 0.0);

@@ -69,10 +69,11 @@ bool read_plan(const std::string& path, Plan& p, std::string& err) {
 template <class Plant, class Actuator>
 sc::State fly(Plant& plant, Actuator& act, const Plan& p, double period_s) {
   plant.reset(p.x.front(), 0.0);
+  sc::ActuatorPiece pieces[sc::kMaxActuatorPieces];
   for (std::size_t i = 0; i + 1 < p.t.size(); ++i) {
     const double dt = p.t[i + 1] - p.t[i];
     const int m = std::max(1, static_cast<int>(std::ceil(dt / period_s - 1e-9)));
-    for (int k = 0; k < m; ++k) sim::fly_period(plant, act, p.u[i], dt / m);
+    for (int k = 0; k < m; ++k) sim::fly_period(plant, act, p.u[i], dt / m, pieces);
   }
   return plant.state();
 }
@@ -157,10 +158,10 @@ int main(int argc, char** argv) {
         sim::TwoBodyPlant plant(pr.spacecraft, sim::two_body_options_for(t, dyn));
         end = fly(plant, act, plan, period_s);
       } else if (hcw) {
-        sim::ModelPlant<sc::Hcw> plant(pr.spacecraft, pr.planner.model, dyn, 4);
+        sc::ModelPlant<sc::Hcw> plant(pr.spacecraft, pr.planner.model, dyn, 4);
         end = fly(plant, act, plan, period_s);
       } else {
-        sim::ModelPlant<sc::FreeSpace> plant(pr.spacecraft, pr.planner.model, sc::FreeSpace{}, 4);
+        sc::ModelPlant<sc::FreeSpace> plant(pr.spacecraft, pr.planner.model, sc::FreeSpace{}, 4);
         end = fly(plant, act, plan, period_s);
       }
       const sc::GoalErrors e = pr.goal.errors(end);

@@ -31,6 +31,7 @@
 #include "sbmpo/io/campaign_csv.hpp"
 #include "sbmpo/io/campaign_folder.hpp"
 #include "sbmpo/io/campaign_json.hpp"
+#include "sbmpo/io/closed_loop_truth.hpp"
 #include "sbmpo/io/output_plan.hpp"
 #include "sbmpo/spacecraft/closed_loop.hpp"
 #include "stderr_lines.hpp"
@@ -146,6 +147,14 @@ int run_closed_loop(const ClosedLoopArgs& a) {
     cl.seed = *a.seed;
     s.problem.planner.seed = *a.seed;
   }
+  // The truth the runs fly in (closed_loop.truth, .thrusters, the navigation's correlation and
+  // bias; today's models with the defaults), checked before anything is written or planned.
+  std::string truth_key, truth_error;
+  const io::TruthModels models = io::truth_models(cl, s.problem, to_library(cl.dispersions), truth_key, truth_error);
+  if (!truth_key.empty()) {
+    say(io::ScenarioError::format(s.file, truth_key, truth_error));
+    return kExitInvalid;
+  }
   std::vector<int> mine;
   if (a.run_index) mine.push_back(*a.run_index);
   else
@@ -254,14 +263,16 @@ int run_closed_loop(const ClosedLoopArgs& a) {
     const auto fly = [&](auto& facade, const auto& dynamics) {
       using Dyn = std::decay_t<decltype(dynamics)>;
       sc::Replanner<Environment, Dyn> rp(facade);
+      sc::sim::TruthPlant<Dyn> plant(models.truth, problem.spacecraft, problem.planner.model, dynamics, opt.refinement);
+      sc::sim::ThrusterActuator actuator(models.thrusters, problem.spacecraft, opt.dispersions.actuator());
+      sc::sim::GaussMarkovNavigation navigation(models.navigation);
       for (;;) {
         const std::size_t slot = next.fetch_add(1);
         if (slot >= mine.size()) return;
         const int k = mine[slot];
-        sc::RunOutcome r = sc::simulate_run(rp, nominal, problem.start, problem.spacecraft, problem.goal,
-                                            problem.planner.model, dynamics, truth_env, opt,
-                                            sc::run_seed(cl.seed, static_cast<std::uint64_t>(k)), k, &certify_env,
-                                            &truth_env);
+        sc::RunOutcome r = sc::simulate_run(rp, nominal, problem.start, problem.spacecraft, problem.goal, truth_env, opt,
+                                            sc::run_seed(cl.seed, static_cast<std::uint64_t>(k)), k, plant, actuator,
+                                            navigation, &certify_env, &truth_env);
         Kept& out = kept[slot];
         if (slot < kPlotPaths) {
           const std::size_t stride = std::max<std::size_t>(1, r.states.size() / 400);
@@ -331,7 +342,9 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   info.jobs = n_threads;
   info.runs_csv_digest = runs_digest;
   info.tolerance = problem.goal.tolerance;
-  const io::Json j = io::campaign_json(info, cl, sum, a.open_loop);
+  io::Json j = io::campaign_json(info, cl, sum, a.open_loop);
+  j["truth"] = io::truth_json(models, problem);
+  j["thrusters"] = io::thrusters_json(models);
 
   // The plot's data: the scene (obstacles, start, goal), every run's verdict and final errors,
   // the first kPlotPaths runs' subsampled paths.
@@ -354,6 +367,7 @@ int run_closed_loop(const ClosedLoopArgs& a) {
                       {"fallbacks", fb},
                       {"success", r.success},
                       {"delta_v_mps", r.delta_v_mps},
+                      {"propellant_delta_v_mps", r.propellant_delta_v_mps},
                       {"final_position_m", r.final_errors.position_m},
                       {"final_velocity_mps", r.final_errors.velocity_mps},
                       {"final_attitude_deg", r.final_errors.attitude_rad * kDeg},
@@ -387,7 +401,9 @@ int run_closed_loop(const ClosedLoopArgs& a) {
      << sum.successes << "/" << sum.runs << " runs succeeded (" << num(100.0 * sum.success_rate())
      << " %), " << sum.collisions << " collided, " << sum.rule_violations << " broke a rule; delta-v median "
      << num(sum.delta_v_mps.p50) << " m/s, p95 " << num(sum.delta_v_mps.p95) << " m/s (nominal "
-     << num(info.nominal_delta_v_mps) << "); in-flight replan latency median " << ms(sum.replan_latency_s.p50)
+     << num(info.nominal_delta_v_mps) << "), six-thruster propellant (L1) median "
+     << num(sum.propellant_delta_v_mps.p50) << " m/s; truth " << sc::sim::truth_model_name(models.truth.model)
+     << "; in-flight replan latency median " << ms(sum.replan_latency_s.p50)
      << ", p99 " << ms(sum.replan_latency_s.p99) << ", max " << ms(sum.replan_latency_s.max) << "; fallbacks "
      << sum.fallbacks[static_cast<int>(sc::FlightMode::Coast)] << " coast, "
      << sum.fallbacks[static_cast<int>(sc::FlightMode::Avoid)] << " avoid, "

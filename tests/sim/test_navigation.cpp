@@ -196,3 +196,22 @@ TEST(GaussMarkov, EstimateAndReproducibility) {
   EXPECT_STREQ(o.validate(), "closed_loop.dispersions.navigation_correlation_s");
   EXPECT_EQ(nav(10.0).validate(), nullptr);
 }
+
+// tau = 0 without a bias is today's white-noise navigation (flight/navigation.hpp) bit for bit:
+// the same draws from the same stream in the same order; the bias comes from its own generator,
+// so turning it on shifts no process draw.
+TEST(GaussMarkov, WhiteWithoutBiasIsTheDefaultNavigationBitForBit) {
+  const sim::NavigationOptions o = nav(0.0);
+  const sc::StateSigmas s{o.position_m, o.velocity_mps, o.attitude_rad, o.angular_velocity_radps};
+  for (std::uint64_t seed : {std::uint64_t{3}, sc::stream_seed(sc::run_seed(1, 4), sc::RandomStream::Navigation)}) {
+    sim::GaussMarkovNavigation g(o, 99);
+    sc::WhiteNoiseNavigation w(s);
+    g.reset(seed);
+    w.reset(seed);
+    sc::State truth = rest();
+    for (int k = 0; k < 50; ++k) {
+      truth[sc::kPos] = 0.5 * k;
+      EXPECT_EQ(g.estimate(truth, 1.0 * k), w.estimate(truth, 1.0 * k)) << k;
+    }
+  }
+}

@@ -58,9 +58,10 @@ TEST(SimNoAllocation, FlyingAllocatesNothing) {
   x0[sc::kPos + 1] = -200.0;
   for (sim::TruthModel m : {sim::TruthModel::TwoBody, sim::TruthModel::Planner}) {
     t.model = m;
-    const long allocations = sim::with_truth_plant(t, sc::SpacecraftParams{}, sc::ModelOptions{}, hcw, [&](auto& plant) {
+    const long allocations = [&](auto&& plant) {
       sim::ThrusterActuator act(thr, sc::SpacecraftParams{}, 3);
       sim::GaussMarkovNavigation g(nav, 4);
+      sc::ActuatorPiece pieces[sc::kMaxActuatorPieces];
       g_allocations = 0;
       g_counting = true;
       plant.reset(x0, 0.0);
@@ -70,14 +71,14 @@ TEST(SimNoAllocation, FlyingAllocatesNothing) {
         u[0] = -0.01 * est[sc::kPos] - 0.5 * est[sc::kVel];
         u[1] = 0.003;
         u[3] = 1e-3;
-        sim::fly_period(plant, act, u, 1.0);
+        sim::fly_period(plant, act, u, 1.0, pieces);
       }
       act.reset(5);
       g.reset(6);
       g_counting = false;
       EXPECT_TRUE(plant.state().allFinite());
       return g_allocations.load();
-    });
+    }(sim::TruthPlant<sc::Hcw>(t, sc::SpacecraftParams{}, sc::ModelOptions{}, hcw));
     EXPECT_EQ(allocations, 0) << sim::truth_model_name(m);
   }
 }

@@ -8,11 +8,14 @@
 #include <vector>
 
 #include "sbmpo/spacecraft/dynamics/free_space.hpp"
-#include "sbmpo/spacecraft/sim/model_plant.hpp"
+#include "pieces.hpp"
+#include "sbmpo/spacecraft/flight/plant.hpp"
 #include "sbmpo/spacecraft/sim/thrusters.hpp"
 
 namespace sc = sbmpo::spacecraft;
 namespace sim = sbmpo::spacecraft::sim;
+using sim_test::fire;
+using sim_test::fly;
 
 namespace {
 
@@ -34,13 +37,13 @@ sim::ThrusterOptions pwm(double min_impulse_Ns, sim::PulseAlignment a = sim::Pul
 }
 
 //! First moment of the pieces' thrust about the period's middle, N s².
-Eigen::Vector3d first_moment(const sim::ThrusterActuator::Pieces& p, double period_s) {
+Eigen::Vector3d first_moment(const sim_test::Flown& p, double period_s) {
   Eigen::Vector3d m = Eigen::Vector3d::Zero();
   double t = 0.0;
   for (int i = 0; i < p.count; ++i) {
-    const auto& q = p.piece[static_cast<std::size_t>(i)];
+    const auto& q = p.piece[i];
     const double mid = t + 0.5 * q.duration_s - 0.5 * period_s;
-    m += q.applied.head<3>() * q.duration_s * mid;
+    m += q.applied_body.head<3>() * q.duration_s * mid;
     t += q.duration_s;
   }
   return m;
@@ -60,7 +63,7 @@ TEST(Thrusters, MeanForceIsTheCommandAboveTheMinimumImpulse) {
       u[3] = 0.01;  // a wheel torque passes through
       u[5] = -0.02;
       const double period = 2.0;
-      const auto p = act.apply(u, period);
+      const auto p = fire(act, u, period);
       ASSERT_GE(p.count, 1);
       EXPECT_LE(p.count, align == sim::PulseAlignment::Centred ? 7 : 4);
       EXPECT_NEAR(p.duration_s(), period, 1e-14);
@@ -68,10 +71,10 @@ TEST(Thrusters, MeanForceIsTheCommandAboveTheMinimumImpulse) {
       for (int k = 0; k < 3; ++k) {
         EXPECT_NEAR(imp[k], u[k] * period, 1e-14) << k;
         for (int i = 0; i < p.count; ++i) {  // on-off: each piece is 0 or the full thrust
-          const double f = p.piece[static_cast<std::size_t>(i)].applied[k];
+          const double f = p.piece[i].applied_body[k];
           EXPECT_TRUE(f == 0.0 || std::fabs(f) == craft.max_thrust_N[k]) << f;
-          EXPECT_EQ(p.piece[static_cast<std::size_t>(i)].applied[3], 0.01);
-          EXPECT_EQ(p.piece[static_cast<std::size_t>(i)].applied[5], -0.02);
+          EXPECT_EQ(p.piece[i].applied_body[3], 0.01);
+          EXPECT_EQ(p.piece[i].applied_body[5], -0.02);
         }
       }
       EXPECT_LT(act.carried_impulse_Ns().norm(), 1e-15);
@@ -90,7 +93,9 @@ TEST(Thrusters, MeanForceIsTheCommandAboveTheMinimumImpulse) {
 // pulses end every period exactly where the throttle does, leading ones do not.
 TEST(Thrusters, CentredPulsesLandWhereTheThrottleLandsInFreeSpace) {
   const sc::SpacecraftParams craft;
-  sim::ModelPlant<sc::FreeSpace> throttle(craft), centred(craft), leading(craft);
+  const sc::ModelOptions mo;
+  sc::ModelPlant<sc::FreeSpace> throttle(craft, mo, sc::FreeSpace{}), centred(craft, mo, sc::FreeSpace{}),
+      leading(craft, mo, sc::FreeSpace{});
   sc::State x0 = sc::State::Zero();
   x0[sc::kQuat] = 1.0;
   throttle.reset(x0, 0.0);
@@ -103,8 +108,8 @@ TEST(Thrusters, CentredPulsesLandWhereTheThrottleLandsInFreeSpace) {
     // Above the minimum impulse on every axis (below it the impulse is carried: the next test).
     const sc::Control u = thrust(0.3 + 0.2 * std::sin(0.1 * k), -0.7, 0.2 + 0.1 * std::cos(0.3 * k));
     throttle.advance(u, period);
-    sim::fly_period(centred, c, u, period);
-    sim::fly_period(leading, l, u, period);
+    fly(centred, c, u, period);
+    fly(leading, l, u, period);
     EXPECT_LT((centred.state() - throttle.state()).head<6>().norm(), 1e-12) << k;
     lead_err = std::max(lead_err, (leading.state() - throttle.state()).head<3>().norm());
   }
@@ -121,11 +126,11 @@ TEST(Thrusters, MinimumImpulseAccounting) {
   Eigen::Vector3d fired = Eigen::Vector3d::Zero(), dropped = Eigen::Vector3d::Zero();
   std::vector<int> x_fires;
   for (int k = 1; k <= 100; ++k) {
-    const auto p = acc.apply(u, period);
+    const auto p = fire(acc, u, period);
     const Eigen::Vector3d i = p.impulse().head<3>();
     if (i[0] != 0.0) x_fires.push_back(k);
     fired += i;
-    dropped += drop.apply(u, period).impulse().head<3>();
+    dropped += fire(drop, u, period).impulse().head<3>();
     const Eigen::Vector3d commanded = k * period * u.head<3>();
     // Fired plus carried is exactly what was commanded.
     EXPECT_LT((fired + acc.carried_impulse_Ns() - commanded).norm(), 1e-15) << k;
@@ -138,8 +143,8 @@ TEST(Thrusters, MinimumImpulseAccounting) {
   EXPECT_EQ(dropped, Eigen::Vector3d::Zero());
   // A reversal cancels the deficit instead of firing both ways.
   sim::ThrusterActuator rev(pwm(imin));
-  EXPECT_EQ(rev.apply(thrust(0.006, 0, 0), period).impulse()[0], 0.0);
-  EXPECT_EQ(rev.apply(thrust(-0.006, 0, 0), period).impulse()[0], 0.0);
+  EXPECT_EQ(fire(rev, thrust(0.006, 0, 0), period).impulse()[0], 0.0);
+  EXPECT_EQ(fire(rev, thrust(-0.006, 0, 0), period).impulse()[0], 0.0);
   EXPECT_LT(std::fabs(rev.carried_impulse_Ns()[0]), 1e-17);
   // reset() forgets the deficit.
   acc.reset(1);
@@ -157,14 +162,14 @@ TEST(Thrusters, RoundingKeepsTheImpulseCentred) {
   Eigen::Vector3d fired = Eigen::Vector3d::Zero(), mean_rnd = Eigen::Vector3d::Zero(), mean_acc = Eigen::Vector3d::Zero();
   const int n = 1000;
   for (int k = 1; k <= n; ++k) {
-    const auto p = rnd.apply(u, period);
+    const auto p = fire(rnd, u, period);
     fired += p.impulse().head<3>();
     for (int i = 0; i < p.count; ++i)
       for (int a = 0; a < 3; ++a) {
-        const double f = p.piece[static_cast<std::size_t>(i)].applied[a];
+        const double f = p.piece[i].applied_body[a];
         EXPECT_TRUE(f == 0.0 || std::fabs(f) == 1.0);
       }
-    acc.apply(u, period);
+    fire(acc, u, period);
     EXPECT_LT((fired + rnd.carried_impulse_Ns() - k * period * u.head<3>()).norm(), 1e-12) << k;  // sums of ~6 N s
     EXPECT_LE(rnd.carried_impulse_Ns().cwiseAbs().maxCoeff(), 0.5 * imin + 1e-15) << k;
     mean_rnd += rnd.carried_impulse_Ns() / n;
@@ -178,14 +183,14 @@ TEST(Thrusters, RoundingKeepsTheImpulseCentred) {
   EXPECT_LT(std::fabs(mean_rnd[1]), 0.1 * imin);
   // A demand of exactly half a bit fires a whole one; just below it, nothing.
   sim::ThrusterActuator half(pwm(imin, sim::PulseAlignment::Centred, sim::BelowMinimum::Round));
-  EXPECT_NEAR(half.apply(thrust(0.005, 0.0049, 0.0), period).impulse()[0], imin, 1e-16);
+  EXPECT_NEAR(fire(half, thrust(0.005, 0.0049, 0.0), period).impulse()[0], imin, 1e-16);
   EXPECT_NEAR(half.carried_impulse_Ns()[0], -0.005, 1e-16);
   EXPECT_NEAR(half.carried_impulse_Ns()[1], 0.0049, 1e-16);
 }
 
 TEST(Thrusters, SaturationAndThrottle) {
   sim::ThrusterActuator act(pwm(0.01));
-  const auto p = act.apply(thrust(3.0, -2.0, 0.5), 2.0);  // beyond the 1 N thrusters on x, y
+  const auto p = fire(act, thrust(3.0, -2.0, 0.5), 2.0);  // beyond the 1 N thrusters on x, y
   EXPECT_NEAR(p.impulse()[0], 2.0, 1e-15);
   EXPECT_NEAR(p.impulse()[1], -2.0, 1e-15);
   EXPECT_NEAR(p.impulse()[2], 1.0, 1e-15);
@@ -194,17 +199,19 @@ TEST(Thrusters, SaturationAndThrottle) {
   sim::ThrusterActuator thr(pwm(0.0));
   sc::Control u = thrust(0.123, -0.0001, 0.9);
   u[4] = 0.05;
-  const auto q = thr.apply(u, 5.0);
+  const auto q = fire(thr, u, 5.0);
   ASSERT_EQ(q.count, 1);
   EXPECT_EQ(q.piece[0].duration_s, 5.0);
-  EXPECT_EQ(q.piece[0].applied, u);
+  EXPECT_EQ(q.piece[0].applied_body, u);
   // A zero command: one piece of nothing.
-  const auto z = act.apply(sc::Control::Zero(), 1.0);
+  const auto z = fire(act, sc::Control::Zero(), 1.0);
   ASSERT_EQ(z.count, 1);
-  EXPECT_EQ(z.piece[0].applied, sc::Control::Zero());
+  EXPECT_EQ(z.piece[0].applied_body, sc::Control::Zero());
   // Non-finite command or period: no thrust, no crash.
-  EXPECT_EQ(act.apply(thrust(std::nan(""), 0.5, 0.0), 1.0).impulse()[0], 0.0);
-  EXPECT_EQ(act.apply(thrust(0.5, 0.5, 0.0), -1.0).count, 0);
+  EXPECT_EQ(fire(act, thrust(std::nan(""), 0.5, 0.0), 1.0).impulse()[0], 0.0);
+  const auto bad = fire(act, thrust(0.5, 0.5, 0.0), -1.0);
+  ASSERT_EQ(bad.count, 1);
+  EXPECT_EQ(bad.impulse(), sc::Control::Zero());
 }
 
 // Per-pulse noise: the impulse of each pulse is relative-Gaussian with the given sigma, and the
@@ -217,7 +224,7 @@ TEST(Thrusters, PulseNoiseHasItsSigmaAndTheSeedFixesIt) {
   double s = 0.0, s2 = 0.0;
   const sc::Control u = thrust(0.5, -0.2, 0.0);
   for (int k = 0; k < n; ++k) {
-    const double r = act.apply(u, 1.0).impulse()[0] / 0.5 - 1.0;
+    const double r = fire(act, u, 1.0).impulse()[0] / 0.5 - 1.0;
     s += r;
     s2 += r * r;
   }
@@ -227,14 +234,14 @@ TEST(Thrusters, PulseNoiseHasItsSigmaAndTheSeedFixesIt) {
   sim::ThrusterActuator a(o, sc::SpacecraftParams{}, 9), b(o, sc::SpacecraftParams{}, 9), c(o, sc::SpacecraftParams{}, 10);
   bool differs = false;
   for (int k = 0; k < 10; ++k) {
-    const sc::Control ia = a.apply(u, 1.0).impulse(), ib = b.apply(u, 1.0).impulse(), ic = c.apply(u, 1.0).impulse();
+    const sc::Control ia = fire(a, u, 1.0).impulse(), ib = fire(b, u, 1.0).impulse(), ic = fire(c, u, 1.0).impulse();
     EXPECT_EQ(ia, ib);
     differs = differs || ia != ic;
   }
   EXPECT_TRUE(differs);
   a.reset(9);
   sim::ThrusterActuator d(o, sc::SpacecraftParams{}, 9);
-  EXPECT_EQ(a.apply(u, 1.0).impulse(), d.apply(u, 1.0).impulse());
+  EXPECT_EQ(fire(a, u, 1.0).impulse(), fire(d, u, 1.0).impulse());
 }
 
 TEST(Thrusters, BadSettingsNameTheKey) {
@@ -251,4 +258,53 @@ TEST(Thrusters, BadSettingsNameTheKey) {
   EXPECT_EQ(o.validate_for(sc::SpacecraftParams{}, 5.0), nullptr);
   EXPECT_STREQ(o.validate_for(sc::SpacecraftParams{}, 1.0), "closed_loop.thrusters.min_impulse_Ns");
   EXPECT_STREQ(o.validate_for(sc::SpacecraftParams{}, 0.0), "closed_loop.control_period_s");
+}
+
+// min_impulse_Ns = 0 and no noise: the throttle with the run's hardware dispersions, which is
+// the simulator's default actuator (DispersedActuator) bit for bit, draws included.
+TEST(Thrusters, ThrottleIsTheDispersedActuatorBitForBit) {
+  sc::SpacecraftParams craft;
+  const sc::DispersedActuator hw(0.02, 0.5 * 3.14159265358979 / 180.0, 0.03);
+  sim::ThrusterActuator thr(pwm(0.0), craft, hw);
+  sc::DispersedActuator ref = hw;
+  for (std::uint64_t seed : {1, 77, 123456789}) {
+    thr.reset(seed);
+    ref.reset(seed);
+    EXPECT_EQ(thr.draws().thrust_scale, ref.draws().thrust_scale);
+    EXPECT_EQ(thr.draws().thrust_misalignment, ref.draws().thrust_misalignment);
+    EXPECT_EQ(thr.draws().torque_scale, ref.draws().torque_scale);
+    for (int k = 0; k < 20; ++k) {
+      sc::Control u = thrust(0.3 * std::sin(k), -0.2, 0.01 * k);
+      u[4] = 0.002 * k;
+      const auto a = fire(thr, u, 0.7);
+      const auto b = fire(ref, u, 0.7);
+      ASSERT_EQ(a.count, 1);
+      ASSERT_EQ(b.count, 1);
+      EXPECT_EQ(a.piece[0].duration_s, b.piece[0].duration_s);
+      EXPECT_EQ(a.piece[0].applied_body, b.piece[0].applied_body);
+    }
+  }
+}
+
+// On-off with hardware dispersions: each period's impulse is the modulated one, scaled per axis
+// and turned by the run's misalignment (the dispersions act on every pulse).
+TEST(Thrusters, DispersionsActOnEveryPulse) {
+  sc::SpacecraftParams craft;
+  const sc::DispersedActuator hw(0.05, 2.0 * 3.14159265358979 / 180.0, 0.0);
+  sim::ThrusterActuator disp(pwm(0.01), craft, hw), ideal(pwm(0.01), craft);
+  disp.reset(5);
+  ideal.reset(5);
+  EXPECT_NE(disp.draws().thrust_scale, Eigen::Vector3d::Ones());
+  for (int k = 0; k < 30; ++k) {
+    const sc::Control u = thrust(0.4 * std::cos(0.2 * k), 0.0031 * k, -0.25);
+    const auto a = fire(disp, u, 1.0);
+    const auto b = fire(ideal, u, 1.0);
+    ASSERT_EQ(a.count, b.count);
+    const sc::Control expect = sc::DispersedActuator(hw).applied(b.impulse());  // identity draws
+    sc::DispersedActuator drawn = hw;
+    drawn.reset(5);
+    const sc::Control want = drawn.applied(b.impulse());
+    EXPECT_LT((a.impulse() - want).norm(), 1e-14) << k;
+    EXPECT_GT((a.impulse() - expect).head<3>().norm(), 0.0) << k;
+  }
 }

@@ -166,7 +166,7 @@ TEST(TwoBody, ShortRangeMotionAgreesWithClohessyWiltshire) {
 TEST(TwoBody, ForcedMotionAgreesWithTheForcedCwResponse) {
   const sc::Hcw hcw(kN400);
   sim::TwoBodyPlant p(sc::SpacecraftParams{}, options(false));
-  sim::ModelPlant<sc::Hcw> m(sc::SpacecraftParams{}, sc::ModelOptions{}, hcw);
+  sc::ModelPlant<sc::Hcw> m(sc::SpacecraftParams{}, sc::ModelOptions{}, hcw);
   const sc::State x0 = rest_state({-20.0, 30.0, 0.0});
   p.reset(x0, 0.0);
   m.reset(x0, 0.0);
@@ -207,7 +207,7 @@ TEST(TwoBody, AttitudeAtTheTargetMatchesTheHcwModel) {
   o.gravity_gradient = true;
   o.tolerance = 1e-12;
   sim::TwoBodyPlant p(craft, o);
-  sim::ModelPlant<sc::Hcw> m(craft, sc::ModelOptions{}, hcw, 16);
+  sc::ModelPlant<sc::Hcw> m(craft, sc::ModelOptions{}, hcw, 16);
   sc::State x0 = rest_state(Eigen::Vector3d::Zero());
   x0.segment<4>(sc::kQuat) = sc::quat_from_euler_zyx_rad(0.7, -0.4, 0.3);
   x0.segment<3>(sc::kOmega) = Eigen::Vector3d(2e-3, -1e-3, 1.5e-3);
@@ -359,13 +359,27 @@ TEST(TwoBody, BadSettingsNameTheKey) {
   EXPECT_TRUE(p.ok());
 }
 
-// with_truth_plant builds the plant the options name.
+// TruthPlant flies the plant the options name (two_body only under HCW).
 TEST(TwoBody, TruthChoiceBuildsThePlant) {
   sim::TruthOptions t;
   const sc::Hcw hcw(kN400);
-  const auto name = [](auto& plant) { return std::is_same<std::decay_t<decltype(plant)>, sim::TwoBodyPlant>::value; };
-  EXPECT_FALSE(sim::with_truth_plant(t, sc::SpacecraftParams{}, sc::ModelOptions{}, hcw, name));
+  EXPECT_EQ(sim::TruthPlant<sc::Hcw>(t, sc::SpacecraftParams{}, sc::ModelOptions{}, hcw).model(), sim::TruthModel::Planner);
   t.model = sim::TruthModel::TwoBody;
-  EXPECT_TRUE(sim::with_truth_plant(t, sc::SpacecraftParams{}, sc::ModelOptions{}, hcw, name));
-  EXPECT_FALSE(sim::with_truth_plant(t, sc::SpacecraftParams{}, sc::ModelOptions{}, sc::FreeSpace{}, name));
+  sim::TruthPlant<sc::Hcw> p(t, sc::SpacecraftParams{}, sc::ModelOptions{}, hcw);
+  EXPECT_EQ(p.model(), sim::TruthModel::TwoBody);
+  EXPECT_EQ(sim::TruthPlant<sc::FreeSpace>(t, sc::SpacecraftParams{}, sc::ModelOptions{}, sc::FreeSpace{}).model(),
+            sim::TruthModel::Planner);
+  // The wrapper is the two-body plant: same states, bit for bit.
+  sc::State x0 = sc::State::Zero();
+  x0[sc::kQuat] = 1.0;
+  x0[sc::kPos + 1] = -150.0;
+  sim::TwoBodyPlant direct(sc::SpacecraftParams{}, sim::two_body_options_for(t, hcw));
+  p.reset(x0, 0.0);
+  direct.reset(x0, 0.0);
+  sc::Control u = sc::Control::Zero();
+  u[1] = 0.2;
+  p.advance(u, 30.0);
+  direct.advance(u, 30.0);
+  EXPECT_EQ(p.state(), direct.state());
+  EXPECT_TRUE(p.ok());
 }

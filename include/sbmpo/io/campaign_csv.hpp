@@ -8,7 +8,9 @@
 //!    was never measured (no in-flight replan; no plan at t = 0) is `n/a`, never 0. The column
 //!    `run_file_fnv1a64` is the FNV-1a 64-bit digest of that run's run-NNN.csv, and the JSON
 //!    records the digest of NAME.runs.csv (`runs_csv_fnv1a64`), so a folder that mixes files of
-//!    two campaigns is detected (scripts/verify/verify_campaign.py).
+//!    two campaigns is detected (scripts/verify/verify_campaign.py). `delta_v_mps` is the L2 sum
+//!    (|F| dt / m: one gimballed engine), `propellant_delta_v_mps` the L1 one (sum over the body
+//!    axes of |F_k| dt / m: what six body-axis thrusters burn).
 
 #include <cmath>
 #include <cstdint>
@@ -60,6 +62,7 @@ inline std::string run_csv_text(const spacecraft::RunOutcome& r) {
 
 inline constexpr const char* kRunsHeader =
     "run,seed,success,in_goal,collision_free,obstacle_contact,rule_violation,duration_s,delta_v_mps,"
+    "propellant_delta_v_mps,"
     "final_position_error_m,final_velocity_error_mps,final_attitude_error_deg,final_angular_velocity_error_deg_s,"
     "replans,replans_unsolved,replan_latency_median_s,replan_latency_max_s,initial_plan_latency_s,min_clearance_m,"
     "thrust_scale_x,thrust_scale_y,thrust_scale_z,misalignment_deg,torque_scale_x,torque_scale_y,torque_scale_z,"
@@ -76,7 +79,8 @@ inline std::string runs_csv_row(const spacecraft::RunOutcome& r, std::uint64_t r
   const double mis = 2.0 * std::acos(std::min(1.0, std::fabs(r.draws.thrust_misalignment[0]))) * kDeg;
   std::string row = std::to_string(r.index) + ',' + std::to_string(r.seed) + ',' + b(r.success) + ',' + b(r.in_goal) +
                     ',' + b(r.collision_free) + ',' + b(r.obstacle_contact) + ',' + b(r.rule_violation) + ',' +
-                    g(r.duration_s) + ',' + g(r.delta_v_mps) + ',' + g(r.final_errors.position_m) + ',' +
+                    g(r.duration_s) + ',' + g(r.delta_v_mps) + ',' + g(r.propellant_delta_v_mps) + ',' +
+                    g(r.final_errors.position_m) + ',' +
                     g(r.final_errors.velocity_mps) + ',' + g(r.final_errors.attitude_rad * kDeg) + ',' +
                     g(r.final_errors.angular_velocity_radps * kDeg) + ',' + std::to_string(r.replans) + ',' +
                     std::to_string(r.replans_unsolved) + ',' + (replanned ? g(lat.p50) : "n/a") + ',' +

@@ -77,7 +77,9 @@ inline Json campaign_json(const CampaignInfo& info, const ClosedLoopSettings& cl
                       {"navigation_angular_velocity_deg_s", d.navigation_angular_velocity_deg_s},
                       {"thrust_scale", d.thrust_scale},
                       {"thrust_misalignment_deg", d.thrust_misalignment_deg},
-                      {"torque_scale", d.torque_scale}};
+                      {"torque_scale", d.torque_scale},
+                      {"navigation_correlation_s", d.navigation_correlation_s},
+                      {"navigation_bias", d.navigation_bias}};
   j["success_rate"] = sum.success_rate();
   j["successes"] = sum.successes;
   j["failures"] = sum.runs - sum.successes;
@@ -88,6 +90,9 @@ inline Json campaign_json(const CampaignInfo& info, const ClosedLoopSettings& cl
   j["nominal_delta_v_mps"] = info.nominal_delta_v_mps;
   j["nominal_plan_latency_s"] = info.nominal_plan_latency_s;
   j["delta_v_mps"] = spread_json(sum.delta_v_mps, 1.0, false);
+  // L1: sum over the body axes of |F_k| dt / m, what six body-axis thrusters burn (L2 above:
+  // one gimballed engine).
+  j["propellant_delta_v_mps"] = spread_json(sum.propellant_delta_v_mps, 1.0, false);
   j["delta_v_p95_over_nominal"] =
       info.nominal_delta_v_mps > 0.0 ? Json(sum.delta_v_mps.p95 / info.nominal_delta_v_mps) : Json(nullptr);
   const auto p3 = [](const spacecraft::Spread& sp, double scale) {

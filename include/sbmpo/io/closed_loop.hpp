@@ -54,7 +54,28 @@ struct ClosedLoopSettings {
     double thrust_scale = 0.0;                   //!< relative thrust magnitude error (0.01 = 1 %)
     double thrust_misalignment_deg = 0.0;        //!< thrust direction error
     double torque_scale = 0.0;                   //!< relative torque magnitude error
+    //! Correlation time of the navigation error, s: a first-order Gauss-Markov process per axis
+    //! of the sigmas above (spacecraft/sim/navigation.hpp); 0: white, drawn afresh at every
+    //! control step (the default).
+    double navigation_correlation_s = 0.0;
+    bool navigation_bias = false;  //!< plus a constant bias per run, of the same sigmas
   } dispersions;
+  //! closed_loop.truth: the world the runs fly in (spacecraft/sim/truth.hpp). The planner plans
+  //! with the scenario's dynamics whatever the truth.
+  struct Truth {
+    std::string model = "planner";  //!< planner (the scenario's dynamics, finer) | two_body
+    bool j2 = false;                //!< two_body: the Earth's J2 on both bodies
+    double eccentricity = 0.0;      //!< two_body: the target's orbit, [0, 1) (perigee above the Earth)
+    double inclination_deg = 51.6;  //!< two_body: the target's inclination, [0, 180]
+    double tolerance = 1e-10;       //!< two_body: relative local error per step, [1e-14, 1e-4]
+  } truth;
+  //! closed_loop.thrusters: the six body-axis thrusters (spacecraft/sim/thrusters.hpp), at the
+  //! chaser's max_thrust_N, pulse-width modulated over each control period.
+  struct Thrusters {
+    double min_impulse_Ns = 0.0;    //!< minimum impulse bit, N s; 0: a continuous throttle (the default)
+    std::string policy = "round";   //!< below the minimum impulse: round | accumulate | drop
+    double noise = 0.0;             //!< relative 1-sigma of each pulse's thrust, [0, 0.5]
+  } thrusters;
 
   //! nullptr, or the first unusable key, named as the YAML names it under `closed_loop`.
   const char* validate() const noexcept {
@@ -88,6 +109,16 @@ struct ClosedLoopSettings {
     };
     for (const Item& it : items)
       if (!(it.v >= 0.0) || !(it.v <= it.max)) return it.key;
+    if (!(d.navigation_correlation_s >= 0.0) || !(d.navigation_correlation_s <= 1e7))
+      return "dispersions.navigation_correlation_s";
+    if (truth.model != "planner" && truth.model != "two_body") return "truth.model";
+    if (!(truth.eccentricity >= 0.0) || !(truth.eccentricity < 1.0)) return "truth.eccentricity";
+    if (!(truth.inclination_deg >= 0.0) || !(truth.inclination_deg <= 180.0)) return "truth.inclination_deg";
+    if (!(truth.tolerance >= 1e-14) || !(truth.tolerance <= 1e-4)) return "truth.tolerance";
+    if (!(thrusters.min_impulse_Ns >= 0.0) || !(thrusters.min_impulse_Ns <= 1e3)) return "thrusters.min_impulse_Ns";
+    if (thrusters.policy != "round" && thrusters.policy != "accumulate" && thrusters.policy != "drop")
+      return "thrusters.policy";
+    if (!(thrusters.noise >= 0.0) || !(thrusters.noise <= 0.5)) return "thrusters.noise";
     return nullptr;
   }
 
@@ -102,6 +133,11 @@ struct ClosedLoopSettings {
     if (key == "thrust_reserve") return 0.5;
     if (key == "abort_horizon_s") return 1e5;
     if (key == "certify_clearance_fraction") return 1.0;
+    if (key == "dispersions.navigation_correlation_s") return 1e7;
+    if (key == "truth.inclination_deg") return 180.0;
+    if (key == "truth.tolerance") return 1e-4;
+    if (key == "thrusters.min_impulse_Ns") return 1e3;
+    if (key == "thrusters.noise") return 0.5;
     if (key.find("position_m") != std::string::npos) return 1e7;
     if (key.find("velocity_mps") != std::string::npos) return 1e3;
     if (key.find("angular_velocity_deg_s") != std::string::npos) return 360.0;

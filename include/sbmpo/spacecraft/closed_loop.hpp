@@ -149,6 +149,18 @@ inline double thread_cpu_s() noexcept {
   return 0.0;
 }
 
+template <class P, class = void>
+struct has_plant_ok : std::false_type {};
+template <class P>
+struct has_plant_ok<P, std::void_t<decltype(static_cast<bool>(std::declval<const P&>().ok()))>> : std::true_type {};
+
+//! False when the plant has ok() and it reports a failed integration.
+template <class P>
+bool plant_ok(const P& p) noexcept {
+  if constexpr (has_plant_ok<P>::value) return p.ok();
+  else return true;
+}
+
 template <class A, class = void>
 struct has_actuator_draws : std::false_type {};
 template <class A>
@@ -296,12 +308,13 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
     for (int p = 0; p < n_pieces; ++p) {
       const Control& ua = pieces[p].applied_body;
       const double h = p + 1 == n_pieces ? stop - t : pieces[p].duration_s;
-      if (!(h > 0.0)) continue;
+      if (!(h > 0.0) || t + h == t) continue;  // a piece the clock cannot resolve is no row
       record(x, t, uc, ua);
       plant.advance(ua, h);
       const State nx = plant.state();
       const double nt = p + 1 == n_pieces ? stop : t + h;
       out.delta_v_mps += ua.segment<3>(kThrust).norm() * (nt - t) / mass_kg;
+      out.propellant_delta_v_mps += ua.segment<3>(kThrust).lpNorm<1>() * (nt - t) / mass_kg;
       if (is_fallback(mode)) out.fallback_time_s += nt - t;
       if (out.collision_free && !edge_ok(truth_checker, x, ua, nx, nt - t)) {
         out.collision_free = false;
@@ -312,6 +325,11 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
       x = nx;
       t = nt;
       check_state(x, t);
+      if (!detail::closed_loop::plant_ok(plant)) break;
+    }
+    if (!detail::closed_loop::plant_ok(plant)) {  // the truth cannot go on (its status says why)
+      out.aborted = true;
+      break;
     }
   }
   record(x, t, Control::Zero(), Control::Zero());

@@ -8,7 +8,9 @@ Checks, in order (a check that cannot run because an earlier one failed is repor
   controls    |u_k| <= max_thrust_k, |tau_k| <= max_torque_k, relative slack 1e-9
               (10 % with applied_controls=True, for executed closed-loop controls)
   replay      open-loop RK4 replay from row 0 (dynamics.py) against every row: position
-              <= 1e-3 m and velocity <= 1e-4 m/s (attitude and rate deviations reported)
+              <= 1e-3 m and velocity <= 1e-4 m/s (attitude and rate deviations reported);
+              with truth= (a two_body truth: a campaign flown in it) the replay is the
+              two-body (+J2) propagation of two_body.py instead, with the same limits
   goal        the replayed final state against the goal and its tolerances (attitude: the
               rotation angle between q and q_goal, q ~ -q); skipped with check_goal=False
   obstacles   minimum clearance of the chaser's box to every obstacle over the dense poses
@@ -47,6 +49,7 @@ from . import dynamics as dyn
 from . import plan_csv
 from . import rotations as rot
 from . import sampling
+from . import two_body
 from .errors import InputError
 from .scenario import load_scenario
 
@@ -62,6 +65,10 @@ DEFAULTS = {
     "pose_step_m": 0.02,
     "obstacle_slack_m": 0.02,
     "executed_run": False,
+    # The truth the plan is replayed in: None (the scenario's dynamics, RK4) or a two_body.Truth
+    # / its dict ({"model": "two_body", "j2", "mean_motion_rad_s", "elements", ...}: the campaign
+    # JSON's "truth"), replayed by two_body.dense_replay (DOP853, rtol 1e-13).
+    "truth": None,
 }
 START_TOL = 1e-9
 MAX_SUBSTEPS = 5_000_000       # a day-long plan at 4 sub-steps per second is 345 600
@@ -223,6 +230,10 @@ class _Verification:
     # ------------------------------------------------------------------ replay
 
     def _replay(self):
+        truth = self.opt["truth"]
+        if truth is not None:
+            self._replay_two_body(truth)
+            return
         dt = np.diff(self.rows[:, 0])
         total = sum(dyn.substeps(x, self.opt["substeps_per_second"]) for x in dt)
         if total > MAX_SUBSTEPS:
@@ -234,6 +245,20 @@ class _Verification:
                                  self.rows[0, 1:14], self.rows[:, 14:20],
                                  self.opt["substeps_per_second"])
         self.at_rows = self.replay.states[self.replay.row_index]
+
+    def _replay_two_body(self, truth):
+        if isinstance(truth, dict):
+            if truth.get("model", "two_body") == "planner":
+                self.opt["truth"] = None
+                self._replay()
+                return
+            truth = two_body.Truth.from_dict(truth)
+        sp = self.sc.spacecraft
+        st, tt, ro, ri = two_body.dense_replay(self.rows, truth, sp.mass, np.asarray(sp.inertia, float),
+                                               self.opt["substeps_per_second"])
+        self.replay = dyn.Replay(st, tt, ro, ri)
+        self.at_rows = self.replay.states[self.replay.row_index]
+        self.report["truth"] = "two_body" + ("+J2" if truth.j2 else "")
 
     def _check_replay(self):
         a, b = self.at_rows, self.rows[:, 1:14]

@@ -273,6 +273,16 @@ def _propagate(rhs, y, t0, t1, u, tau):
 def replay(rows, truth, mass, inertia):
     """Relative states (N, 13) at the rows' times: the first row's state, then the applied
     controls (columns 14..19, body axes) flown in the two-body truth. rows: (N, >= 20)."""
+    return dense_replay(rows, truth, mass, inertia, per_second=0.0, minimum=1)[0]
+
+
+def dense_replay(rows, truth, mass, inertia, per_second=4.0, minimum=16):
+    """The replay at dense sub-step times, for the verifier's goal, obstacle and approach checks:
+    (states (M, 13), times (M,), row_of (M,), row_index (N,)) as dynamics.replay lays them out
+    (each row interval cut into max(minimum, ceil(per_second dt)) equal parts; row_of the row
+    whose control acts from that state on, row_index where each row's time is). The states at
+    the cuts inside an interval are DOP853's dense output of the same integration that lands on
+    the next row (7th order, far inside the integration tolerance at these step sizes)."""
     rows = np.asarray(rows, float)
     if rows.ndim != 2 or rows.shape[1] < 20 or len(rows) == 0:
         raise InputError("two-body replay: expected rows of at least 20 numbers, got shape %s"
@@ -285,16 +295,33 @@ def replay(rows, truth, mass, inertia):
     t0 = float(rows[0, 0])
     if t0 < 0.0:
         raise InputError("two-body replay: the first time is before the epoch (t = %r)" % t0)
-    # The target alone from the epoch to the run's start (a chaser on top of it, at rest).
     y = np.concatenate([rt, vt, rt, vt, [1.0, 0.0, 0.0, 0.0], zero])
     y = _propagate(rhs, y, 0.0, t0, zero, zero)
     y = to_inertial(y[0:3], y[3:6], rows[0, 1:14], truth.j2)
-    out = [to_relative(y, truth.j2)]
+    states, times, row_of, row_index = [to_relative(y, truth.j2)], [t0], [0], [0]
     for i in range(len(rows) - 1):
-        y = _propagate(rhs, y, float(rows[i, 0]), float(rows[i + 1, 0]), rows[i, 14:17],
-                       rows[i, 17:20])
-        out.append(to_relative(y, truth.j2))
-    return np.array(out)
+        a, b = float(rows[i, 0]), float(rows[i + 1, 0])
+        m = max(minimum, int(math.ceil((b - a) * per_second - 1e-9)))
+        cuts = a + (b - a) * np.arange(1, m) / m
+        sol = solve_ivp(rhs, (a, b), y, method="DOP853", rtol=RTOL, atol=_ATOL,
+                        args=(rows[i, 14:17], rows[i, 17:20]), dense_output=True)
+        if not sol.success:
+            raise InputError("two-body replay: the integration failed on [%r, %r]: %s"
+                             % (a, b, sol.message))
+        row_of[-1] = i
+        for k, t in enumerate(cuts):
+            yk = sol.sol(t)
+            yk[12:16] /= np.linalg.norm(yk[12:16])
+            states.append(to_relative(yk, truth.j2))
+            times.append(float(t))
+            row_of.append(i)
+        y = sol.y[:, -1].copy()
+        y[12:16] /= np.linalg.norm(y[12:16])
+        states.append(to_relative(y, truth.j2))
+        times.append(b)
+        row_of.append(i + 1)
+        row_index.append(len(states) - 1)
+    return np.array(states), np.array(times), np.array(row_of), np.array(row_index)
 
 
 def compare(rows, replayed):

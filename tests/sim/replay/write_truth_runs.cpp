@@ -80,11 +80,12 @@ bool write(const std::string& dir, const Flight& f) {
   double t = 0.0;
   for (int k = 0; k < periods; ++k) {
     const sc::Control cmd = f.controlled ? pd_command(plant.state(), plant.time_s(), f) : sc::Control::Zero();
-    const auto pieces = act.apply(cmd, f.period_s);
-    for (int i = 0; i < pieces.count; ++i) {
-      const auto& p = pieces.piece[static_cast<std::size_t>(i)];
-      row(out, t, plant.state(), p.applied);
-      plant.advance(p.applied, p.duration_s);
+    sc::ActuatorPiece pieces[sc::kMaxActuatorPieces];
+    const int n = act.apply(cmd, f.period_s, pieces);
+    for (int i = 0; i < n; ++i) {
+      const sc::ActuatorPiece& p = pieces[i];
+      row(out, t, plant.state(), p.applied_body);
+      plant.advance(p.applied_body, p.duration_s);
       t += p.duration_s;
     }
   }

@@ -22,6 +22,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "sbmpo/io/closed_loop.hpp"
+#include "sbmpo/io/detail/yaml_truth.hpp"
 #include "sbmpo/io/file_read.hpp"
 #include "sbmpo/io/loaded_scenario.hpp"
 #include "sbmpo/io/mesh_io.hpp"
@@ -551,7 +552,7 @@ inline ClosedLoopSettings read_closed_loop(const Reader& rd, const Item& it) {
   if (it.node.IsNull()) return c;
   rd.expect_map(it, {"runs", "seed", "replan_every_s", "replan_budget_s", "replan_budget_expansions", "replan_goal_scale",
                      "replan_improve_iterations", "control_rate_hz", "thrust_reserve", "abort_horizon_s",
-                     "certify_clearance_fraction", "dispersions"});
+                     "certify_clearance_fraction", "dispersions", "truth", "thrusters"});
   if (const Item k = rd.child(it, "runs"); Reader::present(k)) c.runs = static_cast<int>(rd.integer(k, 1, 1000000));
   if (const Item k = rd.child(it, "seed"); Reader::present(k)) c.seed = rd.unsigned64(k);
   if (const Item k = rd.child(it, "replan_every_s"); Reader::present(k)) c.replan_every_s = rd.positive(k);
@@ -590,10 +591,12 @@ inline ClosedLoopSettings read_closed_loop(const Reader& rd, const Item& it) {
                       "start_angular_velocity_deg_s", "navigation_position_m",
                       "navigation_velocity_mps", "navigation_attitude_deg",
                       "navigation_angular_velocity_deg_s", "thrust_scale",
-                      "thrust_misalignment_deg", "torque_scale"});
+                      "thrust_misalignment_deg", "torque_scale", "navigation_correlation_s",
+                      "navigation_bias"});
     for (const Key& k : keys)
       if (const Item v = rd.child(d, k.name); Reader::present(v)) *k.field = rd.non_negative(v);
   }
+  read_closed_loop_truth(rd, it, c);
   if (const char* bad = c.validate()) {
     const std::string key = bad;
     const Item v = rd.child(key.rfind("dispersions.", 0) == 0 ? d : it,

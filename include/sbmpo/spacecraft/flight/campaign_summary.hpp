@@ -42,7 +42,7 @@ struct CampaignSummary {
   int rule_violations = 0;  //!< runs whose truth broke another rule of the checker (approach), no contact
   int aborted = 0;          //!< runs stopped by a limits.hpp bound
   int initial_plans = 0;    //!< runs that planned at t = 0 (replan_at_start)
-  Spread delta_v_mps, position_error_m, velocity_error_mps, attitude_error_rad, rate_error_radps;
+  Spread delta_v_mps, propellant_delta_v_mps, position_error_m, velocity_error_mps, attitude_error_rad, rate_error_radps;
   Spread replans_per_run, replan_latency_s, replan_expansions, duration_s, initial_plan_latency_s;
   Spread replan_cycle_cpu_s, cycle_cpu_s;  //!< thread CPU time of guidance cycles with / without a replan
   int replans_unsolved = 0, replans_warm = 0, replans_total = 0, initial_plans_unsolved = 0;
@@ -58,7 +58,7 @@ struct CampaignSummary {
 
 inline CampaignSummary summarize(const std::vector<RunOutcome>& runs) {
   CampaignSummary s;
-  std::vector<double> dv, pe, ve, ae, we, rp, lat, ex, du, init, rcpu, cpu;
+  std::vector<double> dv, dv1, pe, ve, ae, we, rp, lat, ex, du, init, rcpu, cpu;
   for (const RunOutcome& r : runs) {
     ++s.runs;
     s.successes += r.success ? 1 : 0;
@@ -83,6 +83,7 @@ inline CampaignSummary summarize(const std::vector<RunOutcome>& runs) {
     s.fallbacks_unverified += r.fallbacks_unverified;
     s.worst_fallback_clearance_m = std::min(s.worst_fallback_clearance_m, r.fallback_min_clearance_m);
     dv.push_back(r.delta_v_mps);
+    dv1.push_back(r.propellant_delta_v_mps);
     pe.push_back(r.final_errors.position_m);
     ve.push_back(r.final_errors.velocity_mps);
     ae.push_back(r.final_errors.attitude_rad);
@@ -95,6 +96,7 @@ inline CampaignSummary summarize(const std::vector<RunOutcome>& runs) {
     cpu.insert(cpu.end(), r.cycle_cpu_s.begin(), r.cycle_cpu_s.end());
   }
   s.delta_v_mps = spread(dv);
+  s.propellant_delta_v_mps = spread(dv1);
   s.position_error_m = spread(pe);
   s.velocity_error_mps = spread(ve);
   s.attitude_error_rad = spread(ae);

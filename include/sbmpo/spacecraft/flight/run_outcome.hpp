@@ -45,12 +45,15 @@ struct RunOutcome {
   bool obstacle_contact = false; //!< the first failed check was the obstacles' (a collision)
   bool rule_violation = false;   //!< the first failed check was another rule's (approach rules)
   //! A status instead of a hang: the options were out of the limits.hpp bounds (replan period,
-  //! refinement), the nominal plan did not fit the replanner, or the run hit
-  //! limits::kMaxSimulationSteps; nothing was flown past that point.
+  //! refinement), the nominal plan did not fit the replanner, the run hit
+  //! limits::kMaxSimulationSteps, or the plant's integration failed (a plant with ok());
+  //! nothing was flown past that point.
   bool aborted = false;
   double first_violation_time_s = -1.0;
   double duration_s = 0.0;
-  double delta_v_mps = 0.0;      //!< sum |applied thrust| dt / m along the truth
+  double delta_v_mps = 0.0;      //!< sum |applied thrust| dt / m along the truth (L2: one gimballed engine)
+  //! sum over the body axes of |applied thrust_k| dt / m (L1): what six body-axis thrusters burn.
+  double propellant_delta_v_mps = 0.0;
   GoalErrors final_errors{};
   double min_clearance_m = std::numeric_limits<double>::infinity();  //!< when the checker has min_clearance
   int replans = 0;               //!< in-flight replans attempted (t > 0)

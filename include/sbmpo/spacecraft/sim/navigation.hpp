@@ -1,6 +1,7 @@
 #pragma once
 //! @file navigation.hpp
-//! Navigation errors that persist: a Navigation (interfaces.hpp) whose error on each of its 12
+//! Navigation errors that persist: a Navigation (flight/navigation.hpp, the interface
+//! simulate_run flies) whose error on each of its 12
 //! channels (position m and velocity m/s per axis of T, attitude rad as a rotation vector about
 //! the body axes, body rate rad/s per body axis) is a first-order Gauss-Markov process plus,
 //! optionally, a constant bias drawn once per run.
@@ -16,12 +17,17 @@
 //! The bias: b ~ N(0, sigma²) per channel, the same sigmas, drawn at reset(); the total error
 //! is e + b, of variance 2 sigma² over runs when the bias is on.
 //!
-//! The estimate is the truth with these errors (closed_loop.hpp's perturb: r, v in T plus the
-//! errors, q turned by the body-axes rotation vector, omega plus the rate error).
+//! The estimate is the truth with these errors (flight/navigation.hpp's perturb_state: r, v in
+//! T plus the errors, q turned by the body-axes rotation vector, omega plus the rate error).
 //!
-//! Reproducible from the seed: std::mt19937_64 and the Box-Muller Gaussians of closed_loop.hpp;
-//! reset() draws 24 numbers (12 bias, 12 first samples, whether the bias is on or not) and
-//! each later estimate() 12, in the channel order above, whatever the settings.
+//! Reproducible from the seed: std::mt19937_64 and the Box-Muller Gaussians of
+//! flight/random.hpp. reset(stream_seed) (simulate_run passes stream_seed(run,
+//! RandomStream::Navigation)) seeds the process noise with stream_seed itself and draws the 12
+//! biases (whether the bias is on or not) from a second generator seeded
+//! splitmix64(stream_seed ^ kBiasStream); every estimate() then draws 12 process numbers, in the
+//! channel order above (the first one the stationary sample). So with tau = 0 and no bias this
+//! model IS WhiteNoiseNavigation (flight/navigation.hpp) bit for bit: the same draws in the same
+//! order, sigma w each.
 
 #include <cmath>
 #include <cstdint>
@@ -30,8 +36,8 @@
 
 #include <Eigen/Core>
 
-#include "sbmpo/spacecraft/closed_loop.hpp"
-#include "sbmpo/spacecraft/sim/interfaces.hpp"
+#include "sbmpo/spacecraft/flight/navigation.hpp"
+#include "sbmpo/spacecraft/flight/random.hpp"
 
 namespace sbmpo::spacecraft::sim {
 
@@ -108,12 +114,16 @@ class GaussMarkovNavigation {
     reset(seed);
   }
 
-  //! A new run: reseed, draw the bias and the first Gauss-Markov sample.
-  void reset(std::uint64_t seed) noexcept {
-    rng_.seed(seed);
-    for (int i = 0; i < 12; ++i) bias_[i] = channel_[i].sigma * spacecraft::detail::closed_loop::gaussian(rng_);
+  //! The bias generator's offset from the navigation's stream seed (file comment).
+  static constexpr std::uint64_t kBiasStream = 0x62696173ULL;
+
+  //! A new run: reseed the process noise, draw the bias (file comment).
+  void reset(std::uint64_t stream_seed) noexcept {
+    rng_.seed(stream_seed);
+    std::mt19937_64 b(splitmix64(stream_seed ^ kBiasStream));
+    for (int i = 0; i < 12; ++i) bias_[i] = channel_[i].sigma * gaussian(b);
     if (!opt_.bias) bias_.setZero();
-    for (int i = 0; i < 12; ++i) markov_[i] = channel_[i].sigma * spacecraft::detail::closed_loop::gaussian(rng_);
+    markov_.setZero();
     started_ = false;
     last_t_ = 0.0;
   }
@@ -122,9 +132,10 @@ class GaussMarkovNavigation {
   const NavigationError& sample(double t_s) noexcept {
     if (started_) {
       const double dt = t_s > last_t_ ? t_s - last_t_ : 0.0;
-      for (int i = 0; i < 12; ++i) markov_[i] = channel_[i].step(markov_[i], dt, spacecraft::detail::closed_loop::gaussian(rng_));
+      for (int i = 0; i < 12; ++i) markov_[i] = channel_[i].step(markov_[i], dt, gaussian(rng_));
       if (t_s > last_t_) last_t_ = t_s;
-    } else {
+    } else {  // the first sample: the stationary law
+      for (int i = 0; i < 12; ++i) markov_[i] = channel_[i].sigma * gaussian(rng_);
       started_ = true;
       last_t_ = t_s;
     }
@@ -134,7 +145,7 @@ class GaussMarkovNavigation {
 
   State estimate(const State& truth, double t_s) noexcept {
     const NavigationError& e = sample(t_s);
-    return spacecraft::detail::closed_loop::perturb(truth, e.segment<3>(0), e.segment<3>(3), e.segment<3>(6), e.segment<3>(9));
+    return perturb_state(truth, e.segment<3>(0), e.segment<3>(3), e.segment<3>(6), e.segment<3>(9));
   }
 
   const NavigationError& error() const noexcept { return error_; }  //!< the last sample's

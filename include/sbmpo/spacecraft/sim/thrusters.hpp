@@ -1,8 +1,8 @@
 #pragma once
 //! @file thrusters.hpp
-//! Reaction-control thrusters as they fire: an Actuator (interfaces.hpp) for the six body-axis
-//! thrusters of the vehicle (one per axis and sign), on-off, pulse-width modulated over each
-//! control period.
+//! Reaction-control thrusters as they fire: an Actuator (flight/actuator.hpp, the interface
+//! simulate_run flies) for the six body-axis thrusters of the vehicle (one per axis and sign),
+//! on-off, pulse-width modulated over each control period.
 //!
 //! For body axis k, a command u_k (N) held over a control period of T seconds asks for the
 //! impulse D_k = u_k T + c_k (N s), c_k the impulse carried from earlier periods (below). The
@@ -36,7 +36,7 @@
 //! (leading); kMaxPieces = 7.
 //!
 //! Noise: each period, each axis that fires delivers F_k (1 + noise · w_k), w_k a standard
-//! normal (Box-Muller from closed_loop.hpp, three draws per period whatever fires, from its own
+//! normal (Box-Muller of flight/random.hpp, three draws per period whatever fires, from its own
 //! std::mt19937_64, so a run is reproduced from the seed). The carry counts the commanded
 //! impulse (the controller does not know the noise).
 //!
@@ -44,8 +44,16 @@
 //! the noise applied per period and axis as (1 + noise · w_k) u_k.
 //!
 //! Torque is delivered by reaction wheels, not thrusters: it passes through as commanded in
-//! every piece. The dispersions of closed_loop.hpp (thrust scale and misalignment, torque scale)
-//! are per-run properties of the same hardware: apply applied_control() to each piece's control.
+//! every piece. The per-run hardware dispersions (flight/actuator.hpp's DispersedActuator:
+//! thrust scale (1 + e_k) per axis, a fixed misalignment rotation, torque scale (1 + f_k)) act
+//! on every piece after the modulation: the axis-k pair fires (1 + e_k) F_k, turned by the
+//! misalignment. With min_impulse_Ns = 0 and noise = 0 this actuator is DispersedActuator bit for
+//! bit (the same draws from the same stream, the same arithmetic).
+//!
+//! Streams: reset(stream_seed) (simulate_run passes stream_seed(run, RandomStream::Actuator))
+//! gives the hardware dispersions the seed itself, as DispersedActuator has it, and the pulse
+//! noise the seed splitmix64(stream_seed ^ kNoiseStream): turning the noise on shifts no
+//! dispersion draw.
 
 #include <algorithm>
 #include <array>
@@ -56,9 +64,10 @@
 
 #include <Eigen/Core>
 
-#include "sbmpo/spacecraft/closed_loop.hpp"
+#include "sbmpo/spacecraft/flight/actuator.hpp"
+#include "sbmpo/spacecraft/flight/plant.hpp"
+#include "sbmpo/spacecraft/flight/random.hpp"
 #include "sbmpo/spacecraft/params.hpp"
-#include "sbmpo/spacecraft/sim/interfaces.hpp"
 
 namespace sbmpo::spacecraft::sim {
 
@@ -95,39 +104,55 @@ struct ThrusterOptions {
   }
 };
 
-//! The six on-off thrusters (file comment). Meets check_actuator.
+//! The six on-off thrusters (file comment). Meets check_actuator; allocation-free, noexcept.
 class ThrusterActuator {
  public:
+  //! Most pieces apply() returns: the switching times of three centred pulses cut a period
+  //! into at most 7.
   static constexpr int kMaxPieces = 7;
-  using Pieces = ActuatorPieces<kMaxPieces>;
+  static_assert(kMaxPieces <= kMaxActuatorPieces, "the thrusters' pieces fit the simulator's array");
+  //! The noise stream's offset from the actuator's stream seed (file comment).
+  static constexpr std::uint64_t kNoiseStream = 0x6E6F697365ULL;
+  //! Switching times closer than this many periods are merged (apply()).
+  static constexpr double kSliver = 1e-9;
 
+  //! `hardware`: the per-run dispersions (its sigmas; reset() draws them).
   ThrusterActuator(const ThrusterOptions& options = ThrusterOptions{},
-                   const SpacecraftParams& craft = SpacecraftParams{}, std::uint64_t seed = 1) noexcept
-      : opt_(options), rng_(seed) {
+                   const SpacecraftParams& craft = SpacecraftParams{},
+                   const DispersedActuator& hardware = DispersedActuator{}, std::uint64_t seed = 1) noexcept
+      : opt_(options), hardware_(hardware) {
     for (int k = 0; k < 3; ++k) thrust_N_[k] = opt_.thrust_N[k] > 0.0 ? opt_.thrust_N[k] : craft.max_thrust_N[k];
+    reset(seed);
   }
+  ThrusterActuator(const ThrusterOptions& options, const SpacecraftParams& craft, std::uint64_t seed) noexcept
+      : ThrusterActuator(options, craft, DispersedActuator{}, seed) {}
 
-  //! A new run: reseed the noise and forget the carried impulse.
-  void reset(std::uint64_t seed) noexcept {
-    rng_.seed(seed);
+  //! A new run: draw the hardware dispersions, reseed the noise, forget the carried impulse.
+  void reset(std::uint64_t stream_seed) noexcept {
+    hardware_.reset(stream_seed);
+    rng_.seed(splitmix64(stream_seed ^ kNoiseStream));
     carry_Ns_.setZero();
   }
 
-  Pieces apply(const Control& commanded_body, double period_s) noexcept {
-    Pieces out;
+  //! The pieces for `command_body` held over period_s (file comment) into pieces[0 .. n), n
+  //! returned (1 .. kMaxPieces). A period that is not positive and finite gives one empty piece.
+  int apply(const Control& command_body, double period_s, ActuatorPiece* pieces) noexcept {
     Eigen::Vector3d w;
-    for (int k = 0; k < 3; ++k) w[k] = opt_.noise * spacecraft::detail::closed_loop::gaussian(rng_);
-    if (!(period_s > 0.0) || !std::isfinite(period_s)) return out;
+    for (int k = 0; k < 3; ++k) w[k] = opt_.noise * gaussian(rng_);
+    if (!(period_s > 0.0) || !std::isfinite(period_s)) {
+      pieces[0] = ActuatorPiece{0.0, Control::Zero()};
+      return 1;
+    }
     if (opt_.min_impulse_Ns <= 0.0) {  // throttle
-      Control a = commanded_body;
+      Control a = command_body;
       for (int k = 0; k < 3; ++k) a[kThrust + k] *= 1.0 + w[k];
-      out.push(period_s, a);
-      return out;
+      pieces[0] = ActuatorPiece{period_s, hardware_.applied(a)};
+      return 1;
     }
     // On-off: each axis's signed thrust while on, and its on-interval [on, off] in the period.
     std::array<double, 3> force{}, on{}, off{};
     for (int k = 0; k < 3; ++k) {
-      const double u = commanded_body[kThrust + k];
+      const double u = command_body[kThrust + k];
       const double d = (std::isfinite(u) ? u * period_s : 0.0) + carry_Ns_[k];
       const double f = thrust_N_[k];
       double fire = std::fabs(d);  // the impulse to fire, N s (>= I_min when it fires at all)
@@ -162,6 +187,18 @@ class ThrusterActuator {
     for (int i = 1; i < n; ++i)  // insertion sort of at most 8 values
       for (int j = i; j > 0 && cut[static_cast<std::size_t>(j)] < cut[static_cast<std::size_t>(j - 1)]; --j)
         std::swap(cut[static_cast<std::size_t>(j)], cut[static_cast<std::size_t>(j - 1)]);
+    // Two switching times closer than kSliver periods are one (a sliver piece, e.g. two axes'
+    // pulses of nearly the same width, would be shorter than the clock resolves: its end time
+    // equal to its start); a time that close to the period's end moves to it. Costs at most kSliver T F_k
+    // of impulse per switch.
+    const double sliver = kSliver * period_s;
+    for (int i = 0; i < n; ++i)
+      if (period_s - cut[static_cast<std::size_t>(i)] < sliver) cut[static_cast<std::size_t>(i)] = period_s;
+    for (int i = 1; i < n; ++i)
+      if (cut[static_cast<std::size_t>(i)] - cut[static_cast<std::size_t>(i - 1)] < sliver)
+        cut[static_cast<std::size_t>(i)] = cut[static_cast<std::size_t>(i - 1)];
+    int count = 0;
+    Control last = Control::Zero();
     for (int i = 0; i + 1 < n; ++i) {
       const double a = cut[static_cast<std::size_t>(i)], b = cut[static_cast<std::size_t>(i + 1)];
       if (!(b > a)) continue;
@@ -169,10 +206,17 @@ class ThrusterActuator {
       Control c = Control::Zero();
       for (std::size_t k = 0; k < 3; ++k)
         if (force[k] != 0.0 && on[k] < mid && mid < off[k]) c[kThrust + static_cast<int>(k)] = force[k];
-      c.segment<3>(kTorque) = commanded_body.segment<3>(kTorque);
-      out.push(b - a, c);
+      c.segment<3>(kTorque) = command_body.segment<3>(kTorque);
+      if (count > 0 && c == last) {  // the same thrusters on: one piece
+        pieces[count - 1].duration_s += b - a;
+        continue;
+      }
+      if (count == kMaxPieces) break;  // cannot happen: 8 cuts make at most 7 stretches
+      last = c;
+      pieces[count++] = ActuatorPiece{b - a, c};
     }
-    return out;
+    for (int i = 0; i < count; ++i) pieces[i].applied_body = hardware_.applied(pieces[i].applied_body);
+    return count;
   }
 
   //! The impulse commanded but not yet fired (negative: fired ahead), per body axis, N s:
@@ -181,14 +225,29 @@ class ThrusterActuator {
   //! Full thrust of each axis's thrusters, N.
   const Eigen::Vector3d& thrust_N() const noexcept { return thrust_N_; }
   const ThrusterOptions& options() const noexcept { return opt_; }
+  //! This run's hardware dispersions (what simulate_run reports in runs.csv).
+  const ActuatorDraws& draws() const noexcept { return hardware_.draws(); }
 
  private:
   ThrusterOptions opt_;
+  DispersedActuator hardware_;
   Eigen::Vector3d thrust_N_ = Eigen::Vector3d::Ones();
   Eigen::Vector3d carry_Ns_ = Eigen::Vector3d::Zero();
   std::mt19937_64 rng_;
 };
 
 static_assert(check_actuator<ThrusterActuator>::value, "ThrusterActuator meets the Actuator interface");
+
+//! Fly one control period: the actuator's pieces for `command_body` (into `pieces`, room for
+//! kMaxActuatorPieces), each advanced in turn on the plant; returns their number. What
+//! simulate_run does per period, without its checks, for tests and benchmarks.
+template <class Plant, class Actuator>
+int fly_period(Plant& plant, Actuator& actuator, const Control& command_body, double period_s,
+               ActuatorPiece* pieces) noexcept {
+  static_assert(check_plant<Plant>::value && check_actuator<Actuator>::value, "interface checks");
+  const int n = actuator.apply(command_body, period_s, pieces);
+  for (int i = 0; i < n; ++i) plant.advance(pieces[i].applied_body, pieces[i].duration_s);
+  return n;
+}
 
 }  // namespace sbmpo::spacecraft::sim

@@ -1,6 +1,6 @@
 #pragma once
 //! @file two_body.hpp
-//! The `two_body` truth: a Plant (interfaces.hpp) in which the target and the chaser each move
+//! The `two_body` truth: a Plant (flight/plant.hpp) in which the target and the chaser each move
 //! in the Earth-centred inertial frame I under point-mass gravity, optionally with J2
 //! (orbit.hpp), and the chaser is a rigid body with body-axis thrust and torque. The relative
 //! state it reports is formed in the target's LVLH frame T, the frame the planner's HCW model
@@ -52,7 +52,7 @@
 #include "sbmpo/adaptive_integrator.hpp"
 #include "sbmpo/spacecraft/attitude.hpp"
 #include "sbmpo/spacecraft/params.hpp"
-#include "sbmpo/spacecraft/sim/interfaces.hpp"
+#include "sbmpo/spacecraft/flight/plant.hpp"
 #include "sbmpo/spacecraft/sim/orbit.hpp"
 #include "sbmpo/spacecraft/state.hpp"
 
