@@ -308,3 +308,18 @@ TEST(Thrusters, DispersionsActOnEveryPulse) {
     EXPECT_GT((a.impulse() - expect).head<3>().norm(), 0.0) << k;
   }
 }
+
+// Two axes whose pulses are nearly as wide (x at 0.999 N, z a rounding below it: their centred
+// switching times 5e-17 s apart) make no sliver piece: every piece lasts at least 1e-9 periods
+// (a shorter one would end at the time it starts on the flight clock), and the impulse stays
+// within 1e-9 N s of the command's.
+TEST(Thrusters, NearlyEqualPulsesMakeNoSliverPiece) {
+  sim::ThrusterActuator act(pwm(0.01));
+  for (double period : {1.0, 0.37, 5.0}) {
+    const sc::Control u = thrust(-0.999, 0.5, -0.99899999999999989);
+    const auto p = fire(act, u, period);
+    for (int i = 0; i < p.count; ++i) EXPECT_GE(p.piece[i].duration_s, 1e-9 * period) << i;
+    EXPECT_NEAR(p.duration_s(), period, 1e-14);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(p.impulse()[k], u[k] * period, 1e-9 * period) << k;
+  }
+}
