@@ -80,7 +80,8 @@ def main():
     width = max(3, len(str(max(int(r["run"]) for r in rows)))) if rows else 3
     out = {"scenario": a.scenario, "dir": a.dir, "runs": len(rows), "verified": 0, "agree": 0,
            "disagreements": [], "truth": (truth or {}).get("model", "planner"),
-           "delta_v_agree": 0, "delta_v_disagreements": [], "max_delta_v_relative_difference": 0.0}
+           "delta_v_agree": 0, "delta_v_disagreements": [], "max_delta_v_relative_difference": 0.0,
+           "max_replay_deviation_m": 0.0}
     paths = []
     for r in rows:
         k = int(r["run"])
@@ -102,6 +103,9 @@ def main():
             print("verify_campaign.py: %s" % err, file=sys.stderr)
             return 2
         ok = bool(rep["verified"])
+        dev = (rep.get("replay_deviation") or {}).get("position_m")
+        if dev is not None:
+            out["max_replay_deviation_m"] = max(out["max_replay_deviation_m"], dev)
         summ = rep.get("summary") or {}
         worst = None
         for mine, theirs in (("delta_v_L1_mps", "propellant_delta_v_mps"), ("delta_v_L2_mps", "delta_v_mps")):
@@ -122,9 +126,10 @@ def main():
             out["disagreements"].append({"run": k, "campaign": r["success"] == "1", "verifier": ok,
                                          "failures": rep["failures"]})
     print("%s: %d runs in the %s truth, verifier passes %d, campaign successes %d, verdicts agree on %d;"
-          " delta-v (L1 and L2) agrees on %d (largest relative difference %.2g)"
+          " delta-v (L1 and L2) agrees on %d (largest relative difference %.2g); largest replay deviation %.2g m"
           % (stem, out["runs"], out["truth"], out["verified"], sum(r["success"] == "1" for r in rows),
-             out["agree"], out["delta_v_agree"], out["max_delta_v_relative_difference"]))
+             out["agree"], out["delta_v_agree"], out["max_delta_v_relative_difference"],
+             out["max_replay_deviation_m"]))
     for m in mixed:
         print("verify_campaign.py: %s: the folder mixes two campaigns" % m, file=sys.stderr)
     out["mixed"] = mixed

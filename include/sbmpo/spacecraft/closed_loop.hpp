@@ -18,6 +18,8 @@
 //!    (ModelPlant: RK4 with `refinement` >= 4 times the planner model's sub-steps), actuators
 //!    dispersed for the whole run (DispersedActuator: per-axis thrust scale, a fixed thrust
 //!    misalignment, per-axis torque scale) and white-noise navigation (WhiteNoiseNavigation);
+//!    spacecraft/sim/ has the others behind the same seams (TruthPlant: planner or two-body + J2;
+//!    ThrusterActuator: on-off PWM thrusters with those dispersions; GaussMarkovNavigation);
 //!  - closed loop: guidance (flight/guidance.hpp) runs one cycle per control period (or per
 //!    plan segment without a control rate) from the navigation estimate: it replans at
 //!    replan_every_s, 2 replan_every_s, ... (warm-started from the rest of the plan being
