@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -73,6 +74,12 @@ sc::Dispersions to_library(const io::ClosedLoopSettings::Dispersions& d) {
   return o;
 }
 
+//! The goal's closing speed along the port axis, m/s (0 without a port): the tightened
+//! closing-speed floor keeps it reachable.
+double goal_closing_speed(const sc::Problem& problem) {
+  return problem.approach.enabled ? std::fmax(0.0, -problem.goal.velocity_mps.dot(problem.approach.port_axis)) : 0.0;
+}
+
 //! The replanning planners' problem: the scenario's settings, the replan budget as their budget:
 //! work (expansions, no clock: deterministic) or, with replan_budget_expansions 0, the wall clock;
 //! (1 - thrust_reserve) of the thrust box, the rest being the tracking law's authority.
@@ -87,6 +94,7 @@ sc::Problem replan_problem_of(const sc::Problem& problem, const io::ClosedLoopSe
   p.goal.tolerance.velocity_mps *= cl.replan_goal_scale;
   p.goal.tolerance.attitude_rad *= cl.replan_goal_scale;
   p.goal.tolerance.angular_velocity_radps *= cl.replan_goal_scale;
+  p.approach = sc::tightened(problem.approach, cl.approach_margin, goal_closing_speed(problem));
   return p;
 }
 
@@ -181,6 +189,8 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   if (cl.replan_budget_expansions > 0) s.problem.planner.time_budget_s = 0.0;
   // The nominal plan, from the undispersed start.
   const sc::Problem problem = s.problem;  // before plan_scenario charges the load time
+  // The nominal plan aims inside the approach rules by closed_loop.approach_margin.
+  s.problem.approach = sc::tightened(problem.approach, cl.approach_margin, goal_closing_speed(problem));
   Planner nominal_planner;
   ProgressLine progress(!a.quiet && ::isatty(2));
   const PlanRun nominal_run = plan_scenario(nominal_planner, s, start, &progress);
@@ -204,6 +214,7 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   // its clearance from the obstacles (the rest absorbs the tracking errors).
   sc::Problem certify_problem = problem;
   certify_problem.planner.clearance_m *= cl.certify_clearance_fraction;
+  certify_problem.approach = sc::tightened(problem.approach, 0.5 * cl.approach_margin, goal_closing_speed(problem));
   Environment certify_env;
   if (const sc::ProblemError e = build_environment(certify_problem, certify_env))
     return out_dir.fail_with(io::ScenarioError::format(s.file, e.field, e.message));
@@ -217,6 +228,7 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   opt.initial_budget_s = work_budget ? 0.0 : problem.planner.time_budget_s;  // the plan before the flight
   opt.control_rate_hz = cl.control_rate_hz;
   opt.supervisor.abort_horizon_s = cl.abort_horizon_s;
+  opt.capture = sc::make_capture_region(problem.approach, problem.goal.tolerance.position_m, problem.goal.attitude);
 
   // Temporaries, created while one thread runs: the runs folder and runs.csv.
   if (std::string err = folder.create(); !err.empty()) return out_dir.fail_with("sbmpo-plan: " + err);

@@ -12,6 +12,7 @@
 #include "sbmpo/constraints.hpp"
 #include "sbmpo/io/scenario_yaml.hpp"
 #include "sbmpo/spacecraft/constraints/approach_constraints.hpp"  // (1) the environment's headers
+#include "sbmpo/spacecraft/constraints/approach_inputs.hpp"
 #include "sbmpo/spacecraft/constraints/obstacle_field.hpp"        // (1)
 #include "sbmpo/spacecraft/problem.hpp"
 
@@ -91,6 +92,8 @@ inline void check_endpoints(const io::LoadedScenario& s) {
   sc::Problem one = p;  // spacecraft, planner settings; obstacles replaced one at a time
   one.obstacles.resize(1);
   const std::string clearance = io::detail::yaml::num(p.planner.clearance_m);
+  if (const sc::ProblemError e = sc::check_approach_inputs(p))  // approach inputs that cannot work
+    throw io::ScenarioError(s.file, e.field, e.message);
   for (std::size_t i = 0; i < p.obstacles.size(); ++i) {
     const std::string name = "obstacles[" + std::to_string(i) + "]." + p.obstacles[i].kind_name();
     one.obstacles[0] = p.obstacles[i];
@@ -106,7 +109,10 @@ inline void check_endpoints(const io::LoadedScenario& s) {
       throw io::ScenarioError(s.file, "goal.position",
                               "the goal is inside obstacle " + name +
                                   ": the chaser's box at the goal attitude is within clearance_m (" +
-                                  clearance + " m) of it");
+                                  clearance + " m) of it" +
+                                  (p.approach.enabled && !p.obstacles[i].target_body
+                                       ? std::string("; if it is the target's body the chaser docks to, flag it `target: true`")
+                                       : std::string()));
     if (p.planner.imminent_collision && env.doomed(p.start))
       throw io::ScenarioError(s.file, "start.velocity",
                               "the start moves toward obstacle " + name +

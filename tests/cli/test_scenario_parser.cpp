@@ -193,7 +193,8 @@ TEST(ScenarioParser, ApproachBlockAsTheIssueWritesIt) {
   EXPECT_EQ(error_of(kSG + "approach:\n  port: {position: [0, 0, 0], axis: [1, 0, 0]}\n  cone: {half_angle_deg: 95, range_m: 30}\n"),
             "s.yaml: approach.cone.half_angle_deg: must be in (0, 89.999] deg, got 95");
   EXPECT_EQ(error_of(kSG + "approach:\n  port: {position: [0, 0, 0], axis: [1, 0, 0]}\n  passive_safety: {horizon_s: 10}\n"),
-            "s.yaml: approach.passive_safety: needs approach.keep_out_sphere (the region free drift must avoid)");
+            "s.yaml: approach.passive_safety: needs a keep-out zone (approach.keep_out_sphere, keep_out_ellipsoid or "
+            "keep_out: the region free drift must avoid)");
   EXPECT_EQ(error_of(kSG + "approach:\n  port: {position: [0, 0, 0], axis: [1, 0, 0]}\n  plum: {range_m: 1}\n"),
             "s.yaml: approach.plum: unknown key 'plum' (did you mean 'plume'?)");
 }

@@ -64,6 +64,7 @@ inline Json campaign_json(const CampaignInfo& info, const ClosedLoopSettings& cl
   j["thrust_reserve"] = cl.thrust_reserve;
   j["abort_horizon_s"] = cl.abort_horizon_s;
   j["certify_clearance_fraction"] = cl.certify_clearance_fraction;
+  j["approach_margin"] = cl.approach_margin;
   j["replan_goal_scale"] = cl.replan_goal_scale;
   j["replan_improve_iterations"] = cl.replan_improve_iterations;
   const auto& d = cl.dispersions;

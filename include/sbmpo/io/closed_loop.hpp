@@ -42,6 +42,10 @@ struct ClosedLoopSettings {
   //! planner.clearance_m from the obstacles, in [0, 1]: the rest of the planning margin absorbs
   //! the tracking errors (1: the planner's own margin; success asks for no contact at all).
   double certify_clearance_fraction = 0.5;
+  //! The approach rules the flown plans aim inside, as a fraction in [0, 0.5] (approach.hpp,
+  //! tightened): the nominal plan and the replans plan with rules tightened by it, the supervisor
+  //! certifies with half of it, success is judged on the real rules. 0: every rule as written.
+  double approach_margin = 0.0;
   struct Dispersions {
     double start_position_m = 0.0;               //!< target frame
     double start_velocity_mps = 0.0;             //!< target frame
@@ -68,6 +72,7 @@ struct ClosedLoopSettings {
     if (!(thrust_reserve >= 0.0) || !(thrust_reserve <= 0.5)) return "thrust_reserve";
     if (!(abort_horizon_s > 0.0) || !(abort_horizon_s <= 1e5)) return "abort_horizon_s";
     if (!(certify_clearance_fraction >= 0.0) || !(certify_clearance_fraction <= 1.0)) return "certify_clearance_fraction";
+    if (!(approach_margin >= 0.0) || !(approach_margin <= 0.5)) return "approach_margin";
     const Dispersions& d = dispersions;
     struct Item {
       double v, max;
@@ -102,6 +107,7 @@ struct ClosedLoopSettings {
     if (key == "thrust_reserve") return 0.5;
     if (key == "abort_horizon_s") return 1e5;
     if (key == "certify_clearance_fraction") return 1.0;
+    if (key == "approach_margin") return 0.5;
     if (key.find("position_m") != std::string::npos) return 1e7;
     if (key.find("velocity_mps") != std::string::npos) return 1e3;
     if (key.find("angular_velocity_deg_s") != std::string::npos) return 360.0;

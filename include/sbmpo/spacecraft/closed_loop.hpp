@@ -31,7 +31,8 @@
 //!  - the run stops at the end of the plan being flown (a plan whose start is already inside the
 //!    goal ends at once; a fallback is not a plan), or at `max_time_factor` times the nominal
 //!    duration;
-//!  - success: the true final state is inside the goal tolerance, and every truth sample passed
+//!  - success: the true final state is inside the goal tolerance (or, with opt.capture, inside
+//!    the docking port's capture envelope, approach_capture.hpp), and every truth sample passed
 //!    the checker's state check and every truth piece its edge check (edge_collision_free
 //!    when the checker has it: the geometric test, not the eq. (10) pruning rule). Give the
 //!    problem's whole checker (obstacles with a zero margin, approach rules, ...) so that success
@@ -51,6 +52,7 @@
 #include <vector>
 
 #include "sbmpo/spacecraft/attitude.hpp"
+#include "sbmpo/spacecraft/constraints/approach_capture.hpp"
 #include "sbmpo/spacecraft/dynamics/model.hpp"
 #include "sbmpo/spacecraft/flight/actuator.hpp"
 #include "sbmpo/spacecraft/flight/campaign_summary.hpp"
@@ -120,6 +122,9 @@ struct ClosedLoopOptions {
   double retry_every_s = 10.0;     //!< replan attempts while a fallback is flown, s
   SupervisorOptions supervisor{};  //!< certification horizon, abort horizon, fallback candidates
   TrackingDesign tracking{};       //!< how the tracking gains are chosen from the vehicle
+  //! A docking port's capture envelope (approach_capture.hpp): when enabled, a run's end is
+  //! judged by it instead of the goal tolerance (make_capture_region of the problem's rules).
+  CaptureRegion capture{};
 
   //! The guidance these options fly (open loop: no replan, no supervisor, no feedback).
   GuidanceOptions guidance() const noexcept {
@@ -317,7 +322,7 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
   record(x, t, Control::Zero(), Control::Zero());
   out.duration_s = t;
   out.final_errors = goal.errors(x);
-  out.in_goal = x.allFinite() && goal.contains(x);
+  out.in_goal = x.allFinite() && (opt.capture.enabled ? opt.capture.contains(x) : goal.contains(x));
   out.success = out.in_goal && out.collision_free && !out.aborted;
   return out;
 }

@@ -1,16 +1,18 @@
-"""Approach rules: corridor cone, closing speed, keep-out sphere, plume, passive safety.
+"""Approach rules: corridor cone, closing speed, keep-out zones, plume, passive safety.
 
 Definitions (p the port position, a the unit port axis, both in T; rho = |r - p|):
 
-* corridor: rho <= cone.range_m and angle(r - p, a) <= cone.half_angle_deg (a position with
-  rho < 1e-9 counts as inside). Without a cone block the corridor is empty.
+* corridor: rho <= cone.range_m and angle(r - c, a) <= cone.half_angle_deg, with the apex
+  c = p - cone.apex_offset_m a (the port when 0; a position within 1e-9 m of c counts as
+  inside). Without a cone block the corridor is empty.
 * cone rule: every evaluated position with rho <= cone.range_m is in the corridor;
   margin = half_angle_deg - angle (deg).
 * closing speed: s = -v.(r - p)/rho (positive when closing on the port) must not exceed
   max(floor_mps, per_m * rho); margin = limit - s (m/s). Positions with rho < 1e-9 have no
   direction and are skipped (counted in the report).
-* keep-out sphere: |r - center| >= radius_m at every evaluated position outside the corridor;
-  margin = |r - center| - radius_m (m).
+* keep-out zones (keep_out_sphere, keep_out_ellipsoid, the keep_out list; keep_out.py): at
+  every evaluated position outside the corridor the signed Euclidean distance to every zone's
+  surface is >= 0; margin = the least of them (m).
 * plume: thrust acts per body axis; u_k > 0 fires the thruster that exhausts along -e_k, u_k < 0
   the one exhausting along +e_k; a thruster fires when |u_k| > 1e-9 max_thrust_k. Within
   plume.range_m of the port (rho <= range_m), the exhaust direction in T (R times the body
@@ -19,13 +21,15 @@ Definitions (p the port position, a the unit port axis, both in T; rho = |r - p|
   (which include every RK4 sub-step state) with the control of the row it belongs to, and at
   each row's end state with that row's control (the control holds up to t_(i+1)). Poses with
   rho < 1e-9 have no direction and are skipped (counted in the report).
-* passive safety: from every CSV row whose position (the CSV's state, not the replay's) is
-  outside the corridor, the free drift (no thrust, no torque) under the scenario's dynamics
+* passive safety: from every CSV row whose position (the CSV's state) is outside the
+  corridor, and from the replayed states between the rows at least 1 s apart that are outside
+  it (core.py, PASSIVE_SPACING_S: the whole path, not only the waypoints), the free drift (no thrust, no torque) under the scenario's dynamics
   (straight line in free space, closed-form Clohessy-Wiltshire under HCW, dynamics.py) must
-  keep |r(t) - center| >= radius_m for t in [0, horizon_s]. Free space: the exact closest
-  point of the segment. HCW: the distance every 1 s, then golden-section refinement (1e-9 s)
-  in [t_k - 1, t_k + 1] around every sampled local minimum (the interval ends included).
-  margin = min distance - radius_m (m).
+  keep a signed distance >= 0 from every zone for t in [0, horizon_s], from the state's
+  velocity and, with velocity_error_mps > 0, from it plus each of 26 sampled errors of that
+  norm. A sphere in free space: the exact closest point of the segment. Otherwise the
+  distance every 1 s, then golden-section refinement (1e-9 s) in [t_k - 1, t_k + 1] around
+  every sampled local minimum (the interval ends included). margin = min distance (m).
 
 Cone, closing speed, keep-out and plume are evaluated at the dense poses of sampling.py (the
 replayed trajectory, Hermite positions and velocities, slerped attitudes), then refined on the
@@ -42,6 +46,7 @@ import math
 import numpy as np
 
 from . import dynamics as dyn
+from . import keep_out as ko
 
 TINY_RANGE_M = 1e-9
 FIRING_FRACTION = 1e-9
@@ -55,15 +60,25 @@ def _angle_deg(u, w):
     return np.degrees(np.arctan2(c, d))
 
 
+def _apex(ap):
+    """The cone's apex: apex_offset_m behind the port along -axis (the port when 0)."""
+    off = ap.cone.get("apex_offset_m", 0.0) if ap.cone is not None else 0.0
+    return np.asarray(ap.port_position) - off * np.asarray(ap.port_axis)
+
+
+def _corridor_angle_deg(ap, r):
+    rel = r - _apex(ap)
+    ang = _angle_deg(rel, np.broadcast_to(ap.port_axis, rel.shape))
+    return np.where(np.linalg.norm(rel, axis=1) < TINY_RANGE_M, 0.0, ang)
+
+
 def corridor_mask(ap, r):
     """Boolean array: which positions (P, 3) are inside the approach corridor."""
     r = np.asarray(r, dtype=float).reshape(-1, 3)
     if ap is None or ap.cone is None or ap.port_position is None:
         return np.zeros(len(r), dtype=bool)
-    rel = r - np.asarray(ap.port_position)
-    rho = np.linalg.norm(rel, axis=1)
-    ang = _angle_deg(rel, np.broadcast_to(ap.port_axis, rel.shape))
-    return (rho <= ap.cone["range_m"]) & ((rho < TINY_RANGE_M) | (ang <= ap.cone["half_angle_deg"]))
+    rho = np.linalg.norm(r - np.asarray(ap.port_position), axis=1)
+    return (rho <= ap.cone["range_m"]) & (_corridor_angle_deg(ap, r) <= ap.cone["half_angle_deg"])
 
 
 def _not_applicable(unit, tol, extra=None):
@@ -151,8 +166,7 @@ def cone_rule(ap, poses, tol_deg, trajectory=None):
 
     def evaluate(p):
         rel, rho = _port_geometry(ap, p)
-        ang = np.where(rho < TINY_RANGE_M, 0.0,
-                       _angle_deg(rel, np.broadcast_to(ap.port_axis, rel.shape)))
+        ang = _corridor_angle_deg(ap, p.r)
         return {"margin": np.where(rho <= rng, half - ang, np.inf), "angle_deg": ang,
                 "range_m": rho}
 
@@ -180,12 +194,14 @@ def closing_speed_rule(ap, poses, tol_mps, trajectory=None):
 
 
 def keep_out_rule(ap, poses, tol_m, trajectory=None):
-    center, radius = np.asarray(ap.keep_out["center"]), ap.keep_out["radius_m"]
+    """Every zone (keep_out.py) at every evaluated position outside the corridor; the margin is
+    the least signed distance to a zone's surface, `zone` says which (ApproachRules order)."""
+    zones = ko.zones_of(ap)
 
     def evaluate(p):
-        dist = np.linalg.norm(p.r - center, axis=1)
-        return {"margin": np.where(corridor_mask(ap, p.r), np.inf, dist - radius),
-                "distance_m": dist}
+        dist, k = ko.min_signed_distance(zones, p.r)
+        return {"margin": np.where(corridor_mask(ap, p.r), np.inf, dist), "distance_m": dist,
+                "zone": k}
 
     return _rule(evaluate, poses, trajectory, "m", tol_m)
 
@@ -223,20 +239,45 @@ def plume_rule(ap, poses, controls, max_thrust, tol_deg, trajectory=None, row_en
     return res
 
 
+def velocity_error_directions():
+    """The 26 unit directions of the cube's faces, edges and corners: the sampled velocity
+    errors (each scaled by velocity_error_mps) drifted from besides the nominal state."""
+    d = np.array([(i, j, k) for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1)
+                  if (i, j, k) != (0, 0, 0)], dtype=float)
+    return d / np.linalg.norm(d, axis=1)[:, None]
+
+
 def passive_safety_rule(ap, n, rows_t, rows_r, rows_v, rows_index, tol_m):
-    """rows_*: the CSV rows outside the corridor (times, positions, velocities, row numbers)."""
+    """rows_*: the states outside the corridor (times, positions, velocities, row numbers).
+    Every zone; with velocity_error_mps > 0 also the drifts from v + e for the 26 sampled
+    errors e (velocity_error_directions) of that norm."""
     horizon = ap.passive_safety["horizon_s"]
-    center = np.asarray(ap.keep_out["center"])
-    radius = ap.keep_out["radius_m"]
+    sigma = ap.passive_safety.get("velocity_error_mps", 0.0)
+    zones = ko.zones_of(ap)
+    extra = {"horizon_s": horizon, "velocity_error_mps": sigma}
     if len(rows_r) == 0:
-        return _worst(np.zeros(0), [], [], "m", tol_m, {"horizon_s": horizon})
-    if n == 0.0:
-        dmin, tmin = _line_min_distance(rows_r - center, rows_v, horizon)
-    else:
-        dmin, tmin = _cw_min_distance(n, rows_r, rows_v, center, horizon)
-    res = _worst(dmin - radius, rows_t, rows_index, "m", tol_m, {"horizon_s": horizon})
-    k = int(np.argmin(dmin))
-    res.update({"min_distance_m": float(dmin[k]), "drift_time_s": float(tmin[k])})
+        return _worst(np.zeros(0), [], [], "m", tol_m, extra)
+    rows_r, rows_v = np.asarray(rows_r, float), np.asarray(rows_v, float)
+    errors = [np.zeros(3)] + ([sigma * e for e in velocity_error_directions()] if sigma > 0 else [])
+    best = np.full(len(rows_r), np.inf)
+    best_t = np.zeros(len(rows_r))
+    best_zone = np.zeros(len(rows_r), dtype=int)
+    for e in errors:
+        v = rows_v + e
+        for zi, z in enumerate(zones):
+            if n == 0.0 and z["kind"] == "sphere":
+                d, t = _line_min_distance(rows_r - z["center"], v, horizon)
+                d = d - z["semi_axes_m"][0]
+            else:
+                d, t = _drift_min_signed_distance(n, rows_r, v, z, horizon)
+            better = d < best
+            best = np.where(better, d, best)
+            best_t = np.where(better, t, best_t)
+            best_zone = np.where(better, zi, best_zone)
+    res = _worst(best, rows_t, rows_index, "m", tol_m, extra)
+    k = int(np.argmin(best))
+    res.update({"min_distance_m": float(best[k]), "drift_time_s": float(best_t[k]),
+                "zone": int(best_zone[k])})
     return res
 
 
@@ -247,13 +288,14 @@ def _line_min_distance(rel, v, horizon):
     return np.linalg.norm(rel + v * t[:, None], axis=1), t
 
 
-def cw_distance(n, r0, v0, center, t):
+def _drift_signed_distance(n, r0, v0, zone, t):
     r, _ = dyn.free_drift(n, r0, v0, t)
-    return np.linalg.norm(r - center, axis=-1)
+    return ko.signed_distance(zone, r)
 
 
-def _cw_min_distance(n, r0, v0, center, horizon, step=1.0, chunk=256):
-    """Per initial state: the smallest distance to center over [0, horizon] and its time.
+def _drift_min_signed_distance(n, r0, v0, zone, horizon, step=1.0, chunk=256):
+    """Per initial state: the smallest signed distance to the zone over [0, horizon] of the
+    free drift (straight line or CW) and its time.
 
     Sampled every ``step`` s (all the states of a chunk at once), then golden-section refined
     in [t_k - step, t_k + step] around every sampled local minimum (all brackets at once).
@@ -263,13 +305,13 @@ def _cw_min_distance(n, r0, v0, center, horizon, step=1.0, chunk=256):
     tmin = np.empty(len(r0))
     for s in range(0, len(r0), chunk):
         a, b = r0[s:s + chunk], v0[s:s + chunk]
-        d = cw_distance(n, a[:, None, :], b[:, None, :], center, grid[None, :])   # (S, G)
+        d = _drift_signed_distance(n, a[:, None, :], b[:, None, :], zone, grid[None, :])
         left = np.concatenate([np.ones((len(a), 1), bool), d[:, 1:] <= d[:, :-1]], axis=1)
         right = np.concatenate([d[:, :-1] <= d[:, 1:], np.ones((len(a), 1), bool)], axis=1)
         row, k = np.nonzero(left & right)
         lo = grid[np.maximum(k - 1, 0)]
         hi = grid[np.minimum(k + 1, len(grid) - 1)]
-        tk, dk = _golden(lambda tt: cw_distance(n, a[row], b[row], center, tt), lo, hi)
+        tk, dk = _golden(lambda tt: _drift_signed_distance(n, a[row], b[row], zone, tt), lo, hi)
         cand_t = np.concatenate([tk, grid[k]])
         cand_d = np.concatenate([dk, d[row, k]])
         cand_row = np.concatenate([row, row])

@@ -9,7 +9,8 @@ Checks, in order (a check that cannot run because an earlier one failed is repor
               (10 % with applied_controls=True, for executed closed-loop controls)
   replay      open-loop RK4 replay from row 0 (dynamics.py) against every row: position
               <= 1e-3 m and velocity <= 1e-4 m/s (attitude and rate deviations reported)
-  goal        the replayed final state against the goal and its tolerances (attitude: the
+  goal        the replayed final state against the goal and its tolerances, or with
+              approach.capture against the capture envelope (_check_capture) (attitude: the
               rotation angle between q and q_goal, q ~ -q); skipped with check_goal=False
   obstacles   minimum clearance of the chaser's box to every obstacle over the dense poses
               (sampling.py, clearance.py): clearance >= required = max(0, clearance_m - 0.02 m)
@@ -155,9 +156,10 @@ class _Verification:
         if ap is None:
             return []
         blocks = [("cone", "approach.cone"), ("closing_speed", "approach.closing_speed"),
-                  ("keep_out", "approach.keep_out_sphere"), ("plume", "approach.plume"),
+                  ("keep_out", _keep_out_check(ap)), ("plume", "approach.plume"),
                   ("passive_safety", "approach.passive_safety")]
-        return [name for attr, name in blocks if getattr(ap, attr) is not None]
+        return [name for attr, name in blocks
+                if getattr(ap, attr) is not None or (attr == "keep_out" and ap.zones)]
 
     def _finish(self):
         checks = self.report["checks"]
@@ -264,6 +266,9 @@ class _Verification:
     def _check_goal(self):
         f = self.replay.states[-1]
         g, tol = self.sc.goal, self.sc.tolerance
+        ap = self.sc.approach
+        if ap is not None and getattr(ap, "capture", None) is not None:
+            return self._check_capture(f, ap, g, tol)
         errs = {
             "position_m": (_norm(f[0:3] - np.asarray(g.r)), tol.position_m),
             "velocity_mps": (_norm(f[3:6] - np.asarray(g.v)), tol.velocity_mps),
@@ -282,6 +287,37 @@ class _Verification:
         self._record("goal", res, "replayed final %s error %.6g exceeds the tolerance %g"
                      " (ratio %.4g)%s" % (w, comps[w]["value"], comps[w]["limit"],
                                           comps[w]["ratio"], self._where(res["row"])))
+
+    def _check_capture(self, f, ap, g, tol):
+        """The goal of a docking approach with a capture block: the final state inside the
+        capture envelope (axial distance to the port plane within the goal's position tolerance,
+        lateral offset from the axis, attitude misalignment from the goal attitude, closing speed
+        -v.a within [min, max]; the last as |s - mid| against the half width)."""
+        cap = ap.capture
+        a = np.asarray(ap.port_axis, dtype=float)
+        rel = f[0:3] - np.asarray(ap.port_position, dtype=float)
+        along = float(rel @ a)
+        s = -float(f[3:6] @ a)
+        mid = 0.5 * (cap["closing_speed_min_mps"] + cap["closing_speed_max_mps"])
+        half = 0.5 * (cap["closing_speed_max_mps"] - cap["closing_speed_min_mps"])
+        errs = {
+            "axial_m": (abs(along), tol.position_m),
+            "lateral_m": (_norm(rel - along * a), cap["lateral_m"]),
+            "attitude_deg": (math.degrees(rot.angle_between(tuple(f[6:10]), g.q)), cap["angle_deg"]),
+            "closing_speed_off_centre_mps": (abs(s - mid), half),
+        }
+        comps = {k: {"value": v, "limit": lim, "ratio": v / lim} for k, (v, lim) in errs.items()}
+        res = _components(comps)
+        res["t_s"] = float(self.rows[-1, 0])
+        res["row"] = int(len(self.rows) - 1)
+        res["capture"] = True
+        res["closing_speed_mps"] = s
+        self.report["goal_error"] = {k: v["value"] for k, v in comps.items()}
+        self.report["goal_error_ratio"] = {k: v["ratio"] for k, v in comps.items()}
+        w = res["worst"]
+        self._record("goal", res, "final %s %.6g outside the capture envelope (limit %g, ratio %.4g)%s"
+                     % (w, comps[w]["value"], comps[w]["limit"], comps[w]["ratio"],
+                        self._where(res["row"])))
 
     # ------------------------------------------------------------------ obstacles
 
@@ -364,12 +400,12 @@ class _Verification:
                                            _fmt(res.get("limit_mps")),
                                            _fmt(res.get("range_m")),
                                            self._where(res["row"], res["t_s"])))
-        if ap.keep_out is not None:
+        if ap.keep_out is not None or ap.zones:
             res = appr.keep_out_rule(ap, poses, o["distance_tol_m"], traj)
-            self._record("approach.keep_out_sphere", res, "%s m from the keep-out centre "
-                         "(radius %g m) outside the corridor%s" % (
-                             _fmt(res.get("distance_m")), ap.keep_out["radius_m"],
-                             self._where(res["row"], res["t_s"])))
+            self._record(_keep_out_check(ap), res, "%s m inside keep-out zone %s outside the "
+                         "corridor%s" % (_fmt(-res["margin"] if res.get("margin") is not None
+                                              else None), res.get("zone"),
+                                         self._where(res["row"], res["t_s"])))
         if ap.plume is not None:
             res = appr.plume_rule(ap, poses, self.rows[:, 14:20],
                                   self.sc.spacecraft.max_thrust, o["angle_tol_deg"], traj,
@@ -395,16 +431,28 @@ class _Verification:
                               np.arange(len(ends)))
 
     def _check_passive_safety(self, ap):
+        """From every CSV row outside the corridor (its own state) and, between the rows, from
+        the replayed states at least PASSIVE_SPACING_S apart (the whole path, not only the
+        waypoints), each labelled with the row it belongs to."""
         rows = self.rows
-        outside = ~appr.corridor_mask(ap, rows[:, 1:4])
+        rp = self.replay
+        picks = np.unique(np.searchsorted(
+            rp.times, np.arange(rp.times[0], rp.times[-1], PASSIVE_SPACING_S)))
+        picks = picks[picks < len(rp.times)]
+        t = np.concatenate([rows[:, 0], rp.times[picks]])
+        r = np.concatenate([rows[:, 1:4], rp.states[picks, 0:3]])
+        v = np.concatenate([rows[:, 4:7], rp.states[picks, 3:6]])
+        label = np.concatenate([np.arange(len(rows)), rp.row_of[picks]])
+        outside = ~appr.corridor_mask(ap, r)
         n = self.sc.dynamics.mean_motion if self.sc.dynamics.model == "hcw" else 0.0
-        res = appr.passive_safety_rule(ap, n, rows[outside, 0], rows[outside, 1:4],
-                                       rows[outside, 4:7], np.nonzero(outside)[0],
-                                       self.opt["distance_tol_m"])
-        res["rows_checked"] = int(outside.sum())
-        self._record("approach.passive_safety", res, "a free drift from this row comes within "
-                     "%s m of the keep-out centre (radius %g m) after %s s%s" % (
-                         _fmt(res.get("min_distance_m")), ap.keep_out["radius_m"],
+        res = appr.passive_safety_rule(ap, n, t[outside], r[outside], v[outside],
+                                       label[outside], self.opt["distance_tol_m"])
+        res["rows_checked"] = int(outside[:len(rows)].sum())
+        res["states_checked"] = int(outside.sum())
+        self._record("approach.passive_safety", res, "a free drift from this row comes %s m "
+                     "inside keep-out zone %s after %s s%s" % (
+                         _fmt(-res["min_distance_m"] if res.get("min_distance_m") is not None
+                              else None), res.get("zone"),
                          _fmt(res.get("drift_time_s")), self._where(res["row"], res["t_s"])))
 
     # ------------------------------------------------------------------ summary
@@ -462,3 +510,12 @@ def _json_safe(obj):
     if isinstance(obj, np.bool_):
         return bool(obj)
     return obj
+
+
+PASSIVE_SPACING_S = 1.0   # replayed states drifted from between the rows, at least this apart
+
+
+def _keep_out_check(ap):
+    """The keep-out check's name: approach.keep_out_sphere for the shorthand alone (the name of
+    earlier reports), approach.keep_out when the scenario lists zones."""
+    return "approach.keep_out" if ap.zones else "approach.keep_out_sphere"

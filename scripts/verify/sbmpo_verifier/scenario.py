@@ -24,10 +24,13 @@ them may carry ``target: true`` (part of the target's body).
 ``{model: hcw, orbit_altitude_km: h}`` with n = sqrt(mu / (Re + h)^3), mu = 398600.4418
 km^3/s^2, Re = 6378.137 km; ``gravity_gradient`` (false).
 ``approach`` (every sub-block optional): ``port {position, axis}`` (axis normalised),
-``cone {half_angle_deg, range_m}``, ``closing_speed {per_m, floor_mps}``,
-``keep_out_sphere {center ([0,0,0]), radius_m}``, ``plume {range_m, half_angle_deg}``,
-``passive_safety {horizon_s}``. cone, closing_speed and plume need the port; passive_safety
-needs the keep-out sphere.
+``cone {half_angle_deg, range_m, apex_offset_m (0)}``, ``closing_speed {per_m, floor_mps}``,
+``keep_out_sphere {center ([0,0,0]), radius_m}``, ``keep_out_ellipsoid {center, semi_axes_m,
+axes}``, ``keep_out: [{sphere: {center, radius_m}} | {ellipsoid: {...}}]``,
+``plume {range_m, half_angle_deg}``, ``passive_safety {horizon_s, velocity_error_mps (0)}``,
+``capture {lateral_m, angle_deg, closing_speed_min_mps, closing_speed_max_mps}`` (the goal
+check then judges the final state by this envelope, core.py).
+cone, closing_speed and plume need the port; passive_safety needs a keep-out zone.
 
 Numbers may be written as YAML numbers or as strings that parse as numbers (PyYAML reads
 ``1e-3`` as a string); booleans are never numbers; every number must be finite and within
@@ -37,9 +40,11 @@ one line ``FILE: KEY.PATH: MESSAGE``.
 import math
 import os
 
+import numpy as np
 import yaml
 
 from .errors import InputError
+from . import keep_out
 from . import rotations as rot
 
 MU_EARTH_KM3_S2 = 398600.4418
@@ -114,9 +119,11 @@ class Approach:
         self.port_axis = None
         self.cone = None            # dict half_angle_deg, range_m
         self.closing_speed = None   # dict per_m, floor_mps
-        self.keep_out = None        # dict center, radius_m
+        self.keep_out = None        # dict center, radius_m (the keep_out_sphere shorthand)
+        self.zones = []             # keep_out_ellipsoid and the keep_out list (keep_out.py dicts)
         self.plume = None           # dict range_m, half_angle_deg
-        self.passive_safety = None  # dict horizon_s
+        self.passive_safety = None  # dict horizon_s, velocity_error_mps
+        self.capture = None         # dict lateral_m, angle_deg, closing_speed_min/max_mps
 
 
 class Scenario:
@@ -474,7 +481,9 @@ def _parse_approach(rd, node):
         if half > 180.0:
             rd.fail(k + "cone.half_angle_deg", "must be at most 180, got %g" % half)
         ap.cone = {"half_angle_deg": half,
-                   "range_m": rd.number(cone.get("range_m"), k + "cone.range_m", positive=True)}
+                   "range_m": rd.number(cone.get("range_m"), k + "cone.range_m", positive=True),
+                   "apex_offset_m": rd.number(cone.get("apex_offset_m"), k + "cone.apex_offset_m",
+                                              default=0.0, nonneg=True)}
     cs = rd.mapping(node.get("closing_speed"), k + "closing_speed")
     if cs is not None:
         ap.closing_speed = {
@@ -488,6 +497,34 @@ def _parse_approach(rd, node):
                                 default=(0.0, 0.0, 0.0)),
             "radius_m": rd.number(ko.get("radius_m"), k + "keep_out_sphere.radius_m",
                                   positive=True)}
+    ke = rd.mapping(node.get("keep_out_ellipsoid"), k + "keep_out_ellipsoid")
+    if ke is not None:
+        ap.zones.append(_parse_ellipsoid(rd, ke, k + "keep_out_ellipsoid"))
+    zl = node.get("keep_out")
+    if zl is not None:
+        if not isinstance(zl, list):
+            rd.fail(k + "keep_out", "expected a list of zones, got %s" % _show(zl))
+        for i, z in enumerate(zl):
+            key = "%skeep_out[%d]" % (k, i)
+            if not isinstance(z, dict) or len(z) != 1 or list(z)[0] not in ("sphere", "ellipsoid"):
+                rd.fail(key, "expected {sphere: {...}} or {ellipsoid: {...}}")
+            if "sphere" in z:
+                sp = rd.mapping(z["sphere"], key + ".sphere", required=True)
+                ap.zones.append(keep_out.sphere(
+                    rd.vector(sp.get("center"), key + ".sphere.center"),
+                    rd.number(sp.get("radius_m"), key + ".sphere.radius_m", positive=True)))
+            else:
+                el = rd.mapping(z["ellipsoid"], key + ".ellipsoid", required=True)
+                ap.zones.append(_parse_ellipsoid(rd, el, key + ".ellipsoid"))
+    cp = rd.mapping(node.get("capture"), k + "capture")
+    if cp is not None:
+        ap.capture = {key: rd.number(cp.get(key), k + "capture." + key, nonneg=True)
+                      for key in ("lateral_m", "angle_deg", "closing_speed_min_mps",
+                                  "closing_speed_max_mps")}
+        if not ap.capture["closing_speed_max_mps"] > ap.capture["closing_speed_min_mps"]:
+            rd.fail(k + "capture.closing_speed_max_mps", "must be above closing_speed_min_mps")
+        if ap.port_position is None:
+            rd.fail(k + "capture", "needs approach.port")
     pl = rd.mapping(node.get("plume"), k + "plume")
     if pl is not None:
         half = rd.number(pl.get("half_angle_deg"), k + "plume.half_angle_deg", nonneg=True)
@@ -499,10 +536,33 @@ def _parse_approach(rd, node):
     if ps is not None:
         ap.passive_safety = {"horizon_s": rd.number(ps.get("horizon_s"),
                                                     k + "passive_safety.horizon_s",
-                                                    positive=True)}
+                                                    positive=True),
+                             "velocity_error_mps": rd.number(
+                                 ps.get("velocity_error_mps"),
+                                 k + "passive_safety.velocity_error_mps", default=0.0,
+                                 nonneg=True)}
     for block in ("cone", "closing_speed", "plume"):
         if getattr(ap, block) is not None and ap.port_position is None:
             rd.fail(k + block, "needs approach.port")
-    if ap.passive_safety is not None and ap.keep_out is None:
-        rd.fail(k + "passive_safety", "needs approach.keep_out_sphere")
+    if ap.passive_safety is not None and ap.keep_out is None and not ap.zones:
+        rd.fail(k + "passive_safety", "needs a keep-out zone")
     return ap
+
+
+def _parse_ellipsoid(rd, node, key):
+    axes = node.get("axes")
+    m = np.eye(3)
+    if axes is not None:
+        if not isinstance(axes, list) or len(axes) != 3:
+            rd.fail(key + ".axes", "expected 3 directions")
+        for j in range(3):
+            d = np.asarray(rd.vector(axes[j], "%s.axes[%d]" % (key, j)), dtype=float)
+            nd = np.linalg.norm(d)
+            if not nd > 0.0:
+                rd.fail("%s.axes[%d]" % (key, j), "must not be zero")
+            m[:, j] = d / nd
+        if not np.allclose(m.T @ m, np.eye(3), atol=1e-6):
+            rd.fail(key + ".axes", "must be mutually perpendicular")
+    return keep_out.ellipsoid(rd.vector(node.get("center"), key + ".center"),
+                              rd.vector(node.get("semi_axes_m"), key + ".semi_axes_m",
+                                        positive=True), m)

@@ -6,7 +6,7 @@ import numpy as np
 
 from tests import helpers as h
 from sbmpo_verifier import approach as appr
-from sbmpo_verifier import dynamics, sampling, scenario, verify
+from sbmpo_verifier import dynamics, keep_out, sampling, scenario, verify
 from sbmpo_verifier import rotations as rot
 
 N_HCW = 0.00113
@@ -280,9 +280,11 @@ class TestPassiveSafety(unittest.TestCase, Checks):
             r0 = rng.normal(size=(1, 3)) * 60.0
             v0 = rng.normal(size=(1, 3)) * 0.1
             c = rng.normal(size=3) * 10.0
-            dmin, tmin = appr._cw_min_distance(N_HCW, r0, v0, c, 1800.0)
+            zone = keep_out.sphere(c, 0.0)
+            dmin, tmin = appr._drift_min_signed_distance(N_HCW, r0, v0, zone, 1800.0)
             t = np.arange(0.0, 1800.0 + 1e-9, 0.01)
-            d = appr.cw_distance(N_HCW, r0[0], v0[0], c, t)
+            r, _ = dynamics.free_drift(N_HCW, r0[0], v0[0], t)
+            d = np.linalg.norm(r - c, axis=1)
             self.assertLessEqual(dmin[0], d.min() + 1e-12)
             self.assertLess(d.min() - dmin[0], 1e-6)
 

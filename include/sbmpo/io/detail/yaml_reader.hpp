@@ -496,9 +496,32 @@ inline spacecraft::Obstacle read_obstacle(const Reader& rd, const Item& it, cons
   return o;
 }
 
+//! `{center, semi_axes_m, axes}`: axes (optional) lists the directions (T) of the three semi-axes,
+//! orthonormal to 1e-6 after normalising each.
+inline spacecraft::KeepOutZone read_keep_out_ellipsoid(const Reader& rd, const Item& b) {
+  if (!b.node.IsMap()) rd.fail(b.path, std::string("expected a mapping, got ") + type_name(b.node));
+  rd.expect_map(b, {"center", "semi_axes_m", "axes"});
+  const Eigen::Vector3d c = rd.vec3(rd.require(b, "center"));
+  const Eigen::Vector3d e = rd.positive_vec3(rd.require(b, "semi_axes_m"));
+  Eigen::Matrix3d ax = Eigen::Matrix3d::Identity();
+  if (const Item x = rd.child(b, "axes"); Reader::present(x)) {
+    if (!x.node.IsSequence() || x.node.size() != 3)
+      rd.fail(x.path, "expected a list of 3 directions (one per semi-axis, target frame)");
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Eigen::Vector3d d = rd.vec3(Item{x.node[k], index_path(x.path, k)});
+      if (!(d.norm() > 1e-12)) rd.fail(index_path(x.path, k), "must be a non-zero direction");
+      ax.col(static_cast<int>(k)) = d.normalized();
+    }
+    if (!(ax.transpose() * ax - Eigen::Matrix3d::Identity()).isZero(1e-6))
+      rd.fail(x.path, "the three directions must be mutually perpendicular");
+  }
+  return spacecraft::KeepOutZone::ellipsoid(c, e, ax);
+}
+
 inline void read_approach(const Reader& rd, const Item& it, spacecraft::ApproachRules& a) {
   if (!Reader::present(it) || it.node.IsNull()) return;
-  rd.expect_map(it, {"port", "cone", "closing_speed", "keep_out_sphere", "plume", "passive_safety"});
+  rd.expect_map(it, {"port", "cone", "closing_speed", "keep_out_sphere", "keep_out_ellipsoid", "keep_out", "plume",
+                     "passive_safety", "capture"});
   a.enabled = true;
   const Item port = rd.require(it, "port");
   if (!port.node.IsMap()) rd.fail(port.path, std::string("expected a mapping, got ") + type_name(port.node));
@@ -516,10 +539,11 @@ inline void read_approach(const Reader& rd, const Item& it, spacecraft::Approach
     rd.expect_map(b, keys);
     return b;
   };
-  if (const Item b = block("cone", {"half_angle_deg", "range_m"}); Reader::present(b)) {
+  if (const Item b = block("cone", {"half_angle_deg", "range_m", "apex_offset_m"}); Reader::present(b)) {
     a.cone.enabled = true;
     a.cone.half_angle_rad = rd.degrees(rd.require(b, "half_angle_deg"), 0.0, 89.999);
     a.cone.range_m = rd.positive(rd.require(b, "range_m"));
+    if (const Item o = rd.child(b, "apex_offset_m"); Reader::present(o)) a.cone.apex_offset_m = rd.non_negative(o);
   }
   if (const Item b = block("closing_speed", {"per_m", "floor_mps"}); Reader::present(b)) {
     a.closing_speed.enabled = true;
@@ -531,6 +555,38 @@ inline void read_approach(const Reader& rd, const Item& it, spacecraft::Approach
     a.keep_out.center_m = rd.vec3(rd.require(b, "center"));
     a.keep_out.radius_m = rd.positive(rd.require(b, "radius_m"));
   }
+  if (const Item b = block("keep_out_ellipsoid", {"center", "semi_axes_m", "axes"}); Reader::present(b))
+    a.keep_out_zones.push(read_keep_out_ellipsoid(rd, b));
+  if (const Item l = rd.child(it, "keep_out"); Reader::present(l) && !l.node.IsNull()) {
+    if (!l.node.IsSequence()) rd.fail(l.path, std::string("expected a list of zones, got ") + type_name(l.node));
+    for (std::size_t i = 0; i < l.node.size(); ++i) {
+      const Item z{l.node[i], index_path(l.path, i)};
+      if (!z.node.IsMap() || z.node.size() != 1)
+        rd.fail(z.path, "expected one of {sphere: {center, radius_m}} or {ellipsoid: {center, semi_axes_m, axes}}");
+      rd.expect_map(z, {"sphere", "ellipsoid"});
+      spacecraft::KeepOutZone zone;
+      if (const Item sph = rd.child(z, "sphere"); Reader::present(sph)) {
+        if (!sph.node.IsMap()) rd.fail(sph.path, std::string("expected a mapping, got ") + type_name(sph.node));
+        rd.expect_map(sph, {"center", "radius_m"});
+        zone = spacecraft::KeepOutZone::sphere(rd.vec3(rd.require(sph, "center")), rd.positive(rd.require(sph, "radius_m")));
+      } else {
+        zone = read_keep_out_ellipsoid(rd, rd.child(z, "ellipsoid"));
+      }
+      if (!a.keep_out_zones.push(zone))
+        rd.fail(z.path, "more than " + std::to_string(spacecraft::kMaxKeepOutZones) + " keep-out zones");
+    }
+  }
+  if (const Item b = block("capture", {"lateral_m", "angle_deg", "closing_speed_min_mps", "closing_speed_max_mps"});
+      Reader::present(b)) {
+    a.capture.enabled = true;
+    a.capture.lateral_m = rd.positive(rd.require(b, "lateral_m"));
+    a.capture.angle_rad = rd.degrees(rd.require(b, "angle_deg"), 0.0, 180.0);
+    a.capture.closing_speed_min_mps = rd.non_negative(rd.require(b, "closing_speed_min_mps"));
+    const Item mx = rd.require(b, "closing_speed_max_mps");
+    a.capture.closing_speed_max_mps = rd.positive(mx);
+    if (!(a.capture.closing_speed_max_mps > a.capture.closing_speed_min_mps))
+      rd.fail(mx.path, "must be above closing_speed_min_mps");
+  }
   if (const Item b = block("plume", {"range_m", "half_angle_deg"}); Reader::present(b)) {
     a.plume.enabled = true;
     a.plume.range_m = rd.positive(rd.require(b, "range_m"));
@@ -539,10 +595,16 @@ inline void read_approach(const Reader& rd, const Item& it, spacecraft::Approach
     if (!(deg >= 0.0) || !(deg < 180.0)) rd.fail(h.path, "must be in [0, 180) deg, got " + num(deg));
     a.plume.half_angle_rad = deg * kDeg;
   }
-  if (const Item b = block("passive_safety", {"horizon_s"}); Reader::present(b)) {
+  if (const Item b = block("passive_safety", {"horizon_s", "velocity_error_mps"}); Reader::present(b)) {
     a.passive_safety.enabled = true;
     a.passive_safety.horizon_s = rd.positive(rd.require(b, "horizon_s"));
-    if (!a.keep_out.enabled) rd.fail(b.path, "needs approach.keep_out_sphere (the region free drift must avoid)");
+    if (const Item e = rd.child(b, "velocity_error_mps"); Reader::present(e)) {
+      a.passive_safety.velocity_error_mps = rd.non_negative(e);
+      if (!(a.passive_safety.velocity_error_mps <= 1.0)) rd.fail(e.path, "must be at most 1 m/s");
+    }
+    if (!a.any_zone())
+      rd.fail(b.path, "needs a keep-out zone (approach.keep_out_sphere, keep_out_ellipsoid or keep_out: the region "
+                      "free drift must avoid)");
   }
 }
 
@@ -551,7 +613,7 @@ inline ClosedLoopSettings read_closed_loop(const Reader& rd, const Item& it) {
   if (it.node.IsNull()) return c;
   rd.expect_map(it, {"runs", "seed", "replan_every_s", "replan_budget_s", "replan_budget_expansions", "replan_goal_scale",
                      "replan_improve_iterations", "control_rate_hz", "thrust_reserve", "abort_horizon_s",
-                     "certify_clearance_fraction", "dispersions"});
+                     "certify_clearance_fraction", "approach_margin", "dispersions"});
   if (const Item k = rd.child(it, "runs"); Reader::present(k)) c.runs = static_cast<int>(rd.integer(k, 1, 1000000));
   if (const Item k = rd.child(it, "seed"); Reader::present(k)) c.seed = rd.unsigned64(k);
   if (const Item k = rd.child(it, "replan_every_s"); Reader::present(k)) c.replan_every_s = rd.positive(k);
@@ -566,6 +628,10 @@ inline ClosedLoopSettings read_closed_loop(const Reader& rd, const Item& it) {
   if (const Item k = rd.child(it, "abort_horizon_s"); Reader::present(k)) c.abort_horizon_s = rd.positive(k);
   if (const Item k = rd.child(it, "certify_clearance_fraction"); Reader::present(k))
     c.certify_clearance_fraction = rd.non_negative(k);
+  if (const Item k = rd.child(it, "approach_margin"); Reader::present(k)) {
+    c.approach_margin = rd.non_negative(k);
+    if (!(c.approach_margin <= 0.5)) rd.fail(k.path, "must be in [0, 0.5], got " + num(c.approach_margin));
+  }
   const Item d = rd.child(it, "dispersions");
   if (Reader::present(d) && !d.node.IsNull()) {
     auto& ds = c.dispersions;

@@ -1,23 +1,24 @@
 #pragma once
 //! @file approach_constraints.hpp
 //! `ApproachConstraints`: the docking-approach rules of approach.hpp (cone, closing speed,
-//! keep-out sphere, plume, passive safety) as a Checker of `SpacecraftModel` (model.hpp), to be
+//! keep-out zones, plume, passive safety) as a Checker of `SpacecraftModel` (model.hpp), to be
 //! composed with the obstacle checker: `sbmpo::AllOf<ObstacleField, ApproachConstraints>`. The
 //! planner core knows nothing of them. Eigen only; after configure() every query is const,
 //! noexcept, allocation-free and bounded in work.
 //!
 //! ### Definitions (approach.hpp; p the port, a the unit axis, rho = |r - p|, all in T)
-//!  - corridor: rho <= cone.range_m and angle(r - p, a) <= cone.half_angle (rho < 1e-9 counts
-//!    as inside); no cone block: the corridor is empty;
+//!  - corridor: rho <= cone.range_m and angle(r - c, a) <= cone.half_angle, c = p - apex_offset_m a
+//!    the cone's apex (r = c counts as inside); no cone block: the corridor is empty;
 //!  - cone rule: every position with rho <= cone.range_m lies in the corridor;
 //!  - closing speed s = -v·(r - p)/rho <= max(floor_mps, per_m rho) (skipped at rho < 1e-9);
-//!  - keep-out: |r - center| >= radius_m outside the corridor;
+//!  - keep-out: outside the corridor, the signed Euclidean distance to every zone's surface (the
+//!    keep_out_sphere and keep_out_ellipsoid shorthands and the keep_out list) is >= 0;
 //!  - plume: within plume.range_m of the port, for every body axis k with |u_k| > 1e-9
 //!    max_thrust_k, the exhaust direction -sign(u_k) R(q) e_k makes an angle >= half_angle with
 //!    (p - r)/rho;
 //!  - passive safety: from every planner state (waypoint) outside the corridor, free drift (no
-//!    thrust) for horizon_s stays out of the keep-out sphere: the straight line r + v t in free
-//!    space, the closed-form Clohessy-Wiltshire solution under HCW (mean motion n > 0).
+//!    thrust) for horizon_s, from the state and from every velocity within
+//!    passive_safety.velocity_error_mps of it, stays out of every zone (approach_drift.hpp).
 //!
 //! ### How they are applied
 //!  - state_valid(x): cone, closing speed and keep-out at x, and passive safety from x.
@@ -39,13 +40,8 @@
 //! independent verifier (scripts/verify/) evaluates, so a plan that passes here passes there.
 //!
 //! ### Passive safety, how it is decided
-//! Free space: the exact closest point of the segment r + v t, t in [0, horizon]. HCW: the drift
-//! distance d(t) = |r(t) - center| is Lipschitz with the drift speed; [0, horizon] is cut into
-//! `drift_samples` intervals, and an interval whose Lipschitz lower bound
-//! (d_i + d_(i+1) - L h) / 2 falls below the radius (plus margin) is bisected (an explicit stack
-//! of at most 2 x `max_drift_depth` intervals, no allocation) until it is proven clear or a
-//! sampled point is inside; an interval still undecided at the deepest level counts as unsafe.
-//! L is the larger end speed widened by h (4 n² |r| + 2 n |v|) (the CW acceleration bound).
+//! approach_drift.hpp: a Lipschitz certificate of the dispersed drift's distance bound over the
+//! horizon (exact closest point for a sphere in free space without errors).
 
 #include <cmath>
 #include <cstddef>
@@ -56,6 +52,9 @@
 #include <Eigen/Geometry>
 
 #include "sbmpo/spacecraft/constraints/approach.hpp"
+#include "sbmpo/spacecraft/constraints/approach_drift.hpp"
+#include "sbmpo/spacecraft/constraints/approach_geometry.hpp"
+#include "sbmpo/spacecraft/constraints/approach_hermite.hpp"
 #include "sbmpo/spacecraft/limits.hpp"
 #include "sbmpo/spacecraft/params.hpp"
 #include "sbmpo/spacecraft/problem.hpp"
@@ -117,6 +116,13 @@ class ApproachConstraints {
     invalid_ = rules_.validate();  // nullptr when not enabled
     if (!invalid_ && rules_.enabled && rules_.passive_safety.enabled &&
         !(rules_.passive_safety.horizon_s <= limits::kMaxPassiveSafetyHorizon_s)) invalid_ = "passive_safety.horizon_s";
+    if (!invalid_ && rules_.enabled) {
+      KeepOutZone z[kMaxZonesTotal];
+      nzones_ = rules_.zones(z);
+      for (int i = 0; i < nzones_; ++i) zones_[i] = approach_geometry::ZoneFrame(z[i]);
+    }
+    apex_ = rules_.cone_apex_m();
+    drift_.n = n_;
   }
 
   const char* invalid_rule() const noexcept { return invalid_; }  //!< nullptr or the unusable field (limits.hpp)
@@ -128,23 +134,25 @@ class ApproachConstraints {
   //! The corridor (file comment), exactly (no margin).
   bool in_corridor(const Eigen::Vector3d& r) const noexcept {
     if (!rules_.enabled || !rules_.cone.enabled) return false;
-    const Eigen::Vector3d rel = r - rules_.port_position_m;
-    const double rho = rel.norm();
-    if (rho > rules_.cone.range_m) return false;
-    if (rho < kTinyRange) return true;
-    return angle_between(rel, rules_.port_axis) <= rules_.cone.half_angle_rad;
+    if ((r - rules_.port_position_m).norm() > rules_.cone.range_m) return false;
+    return corridor_angle(r) <= rules_.cone.half_angle_rad;
   }
+  //! The angle of r from the corridor's axis seen from its apex, rad (0 at the apex).
+  double corridor_angle(const Eigen::Vector3d& r) const noexcept {
+    const Eigen::Vector3d rel = r - apex_;
+    return rel.norm() < kTinyRange ? 0.0 : angle_between(rel, rules_.port_axis);
+  }
+  int num_zones() const noexcept { return nzones_; }  //!< keep-out zones (ApproachRules::zones order)
+  const approach_geometry::ZoneFrame& zone(int i) const noexcept { return zones_[i]; }
+  const FreeDrift& drift() const noexcept { return drift_; }
 
   // ---- margins of single points (exact definitions, no planner margin) ----------------------
 
   //! Cone rule margin at r, rad (+inf when rho > range_m or no cone).
   double cone_margin_rad(const Eigen::Vector3d& r) const noexcept {
     if (!rules_.enabled || !rules_.cone.enabled) return kInf;
-    const Eigen::Vector3d rel = r - rules_.port_position_m;
-    const double rho = rel.norm();
-    if (rho > rules_.cone.range_m) return kInf;
-    const double ang = rho < kTinyRange ? 0.0 : angle_between(rel, rules_.port_axis);
-    return rules_.cone.half_angle_rad - ang;
+    if ((r - rules_.port_position_m).norm() > rules_.cone.range_m) return kInf;
+    return rules_.cone.half_angle_rad - corridor_angle(r);
   }
   //! Closing speed margin (limit - speed) at (r, v), m/s (+inf at the port or no rule).
   double closing_speed_margin_mps(const Eigen::Vector3d& r, const Eigen::Vector3d& v) const noexcept {
@@ -155,11 +163,18 @@ class ApproachConstraints {
     const double s = -v.dot(rel) / rho;
     return rules_.closing_speed.limit_mps(rho) - s;
   }
-  //! Keep-out clearance |r - c| - radius at r, m (+inf inside the corridor or no sphere).
+  //! Keep-out clearance at r: the least signed distance to a zone's surface, m (exact; +inf
+  //! inside the corridor or without zones).
   double keep_out_margin_m(const Eigen::Vector3d& r) const noexcept {
-    if (!rules_.enabled || !rules_.keep_out.enabled) return kInf;
-    if (in_corridor(r)) return kInf;
-    return (r - rules_.keep_out.center_m).norm() - rules_.keep_out.radius_m;
+    if (!rules_.enabled || nzones_ == 0 || in_corridor(r)) return kInf;
+    double m = kInf;
+    for (int i = 0; i < nzones_; ++i) m = std::fmin(m, zones_[i].signed_distance(r));
+    return m;
+  }
+  //! The same for zone i alone.
+  double keep_out_margin_m(const Eigen::Vector3d& r, int i) const noexcept {
+    if (!rules_.enabled || i < 0 || i >= nzones_ || in_corridor(r)) return kInf;
+    return zones_[i].signed_distance(r);
   }
   //! Plume margin (angle - half angle) at a pose with body thrust u_N, rad (+inf: no thruster
   //! fires, out of range, or no rule). `q` body to T, scalar first.
@@ -181,103 +196,37 @@ class ApproachConstraints {
     }
     return worst;
   }
-  //! Passive safety: the drift's smallest |r(t) - c| - radius over [0, horizon], m, found by
-  //! dense sampling (one point a second, at least 2048) and golden-section refinement around
-  //! the lowest sample: for reports, not for the search (+inf when off or inside the corridor).
-  double passive_safety_margin_m(const Eigen::Vector3d& r, const Eigen::Vector3d& v) const noexcept {
+  //! Passive safety margin from (r, v): over the zones and over the ball of velocity errors
+  //! (passive_safety.velocity_error_mps), the least of the dispersed drift's distance bound
+  //! (approach_drift.hpp) over [0, horizon], by dense sampling: for reports, not for the search
+  //! (+inf when off or inside the corridor). `pos_err_m`: a ball of position errors besides.
+  double passive_safety_margin_m(const Eigen::Vector3d& r, const Eigen::Vector3d& v, double pos_err_m = 0.0) const noexcept {
     if (!passive_on() || in_corridor(r)) return kInf;
-    const Eigen::Vector3d c = rules_.keep_out.center_m;
-    const double H = rules_.passive_safety.horizon_s;
-    if (n_ == 0.0) return line_min_distance(r - c, v, H) - rules_.keep_out.radius_m;
-    const int k = static_cast<int>(std::fmin(limits::kMaxDriftReportSamples, std::fmax(2048.0, std::ceil(H))));
-    double best = kInf, tbest = 0.0;
-    for (int i = 0; i <= k; ++i) {
-      const double t = H * i / k;
-      const double d = (drift_position(r, v, t) - c).norm();
-      if (d < best) {
-        best = d;
-        tbest = t;
-      }
-    }
-    double lo = std::fmax(0.0, tbest - H / k), hi = std::fmin(H, tbest + H / k);
-    const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-    for (int it = 0; it < 80; ++it) {
-      const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
-      if ((drift_position(r, v, a) - c).norm() < (drift_position(r, v, b) - c).norm()) hi = b;
-      else lo = a;
-    }
-    best = std::fmin(best, (drift_position(r, v, 0.5 * (lo + hi)) - c).norm());
-    return best - rules_.keep_out.radius_m;
+    double m = kInf;
+    for (int i = 0; i < nzones_; ++i)
+      m = std::fmin(m, drift_min_margin(drift_, zones_[i], r, v, rules_.passive_safety.horizon_s, pos_err_m,
+                                        rules_.passive_safety.velocity_error_mps));
+    return m;
   }
 
   //! Free drift position after t_s seconds from (r, v): r + v t (free space) or closed-form CW.
   Eigen::Vector3d drift_position(const Eigen::Vector3d& r, const Eigen::Vector3d& v, double t_s) const noexcept {
-    if (n_ == 0.0) return r + v * t_s;
-    const double n = n_, th = n * t_s, s = std::sin(th), c = std::cos(th);
-    return Eigen::Vector3d((4.0 - 3.0 * c) * r[0] + s / n * v[0] + 2.0 * (1.0 - c) / n * v[1],
-                           6.0 * (s - th) * r[0] + r[1] - 2.0 * (1.0 - c) / n * v[0] + (4.0 * s - 3.0 * th) / n * v[1],
-                           c * r[2] + s / n * v[2]);
+    return drift_.position(r, v, t_s);
   }
   Eigen::Vector3d drift_velocity(const Eigen::Vector3d& r, const Eigen::Vector3d& v, double t_s) const noexcept {
-    if (n_ == 0.0) return v;
-    const double n = n_, th = n * t_s, s = std::sin(th), c = std::cos(th);
-    return Eigen::Vector3d(3.0 * n * s * r[0] + c * v[0] + 2.0 * s * v[1],
-                           -6.0 * n * (1.0 - c) * r[0] - 2.0 * s * v[0] + (4.0 * c - 3.0) * v[1],
-                           -n * s * r[2] + c * v[2]);
+    return drift_.velocity(r, v, t_s);
   }
 
-  //! The search's decision (file comment): true when the drift from (r, v) keeps at least
-  //! radius + distance_margin_m from the centre over the horizon (or the rule does not apply).
-  bool passively_safe(const Eigen::Vector3d& r, const Eigen::Vector3d& v) const noexcept {
+  //! The search's decision (approach_drift.hpp): true when every drift from within pos_err_m
+  //! and passive_safety.velocity_error_mps of (r, v) is proven to keep distance_margin_m from
+  //! every zone over the horizon (or the rule does not apply).
+  bool passively_safe(const Eigen::Vector3d& r, const Eigen::Vector3d& v, double pos_err_m = 0.0) const noexcept {
     if (!passive_on() || in_corridor(r)) return true;
-    const Eigen::Vector3d c = rules_.keep_out.center_m;
-    const double need = rules_.keep_out.radius_m + options_.distance_margin_m;
-    const double H = rules_.passive_safety.horizon_s;
-    if (n_ == 0.0) return line_min_distance(r - c, v, H) >= need;
-    struct Interval {
-      double t0, t1, d0, d1, s0, s1;  // times, distances, speeds at the ends
-      int depth;
-    };
-    constexpr int kStack = 64;
-    Interval stack[kStack];
-    const int K = options_.drift_samples > 0 ? std::min(options_.drift_samples, limits::kMaxDriftEvaluations / 2) : 1;
-    long evaluations = 0;  // the work meter
-    const int max_depth = options_.max_drift_depth < 0 ? 0 : options_.max_drift_depth;
-    auto sample = [&](double t, double& d, double& s) noexcept {
-      ++evaluations;
-      const Eigen::Vector3d p = drift_position(r, v, t);
-      d = (p - c).norm();
-      s = drift_velocity(r, v, t).norm();
-    };
-    double t_prev = 0.0, d_prev = 0.0, s_prev = 0.0;
-    sample(0.0, d_prev, s_prev);
-    if (d_prev < need) return false;
-    for (int i = 1; i <= K; ++i) {
-      const double t = H * i / K;
-      double d = 0.0, s = 0.0;
-      sample(t, d, s);
-      if (d < need) return false;
-      int top = 0;
-      stack[top++] = {t_prev, t, d_prev, d, s_prev, s, 0};
-      while (top > 0) {
-        const Interval iv = stack[--top];
-        const double h = iv.t1 - iv.t0;
-        const double rr = std::fmax(iv.d0, iv.d1) + (c.norm());
-        const double lip = std::fmax(iv.s0, iv.s1) + h * (4.0 * n_ * n_ * rr + 2.0 * n_ * std::fmax(iv.s0, iv.s1));
-        if (0.5 * (iv.d0 + iv.d1 - lip * h) >= need) continue;  // proven clear
-        if (iv.depth >= max_depth || top + 2 > kStack || evaluations >= limits::kMaxDriftEvaluations)
-          return false;  // undecided (or out of work): unsafe
-        const double tm = 0.5 * (iv.t0 + iv.t1);
-        double dm = 0.0, sm = 0.0;
-        sample(tm, dm, sm);
-        if (dm < need) return false;
-        stack[top++] = {iv.t0, tm, iv.d0, dm, iv.s0, sm, iv.depth + 1};
-        stack[top++] = {tm, iv.t1, dm, iv.d1, sm, iv.s1, iv.depth + 1};
-      }
-      t_prev = t;
-      d_prev = d;
-      s_prev = s;
-    }
+    const DriftSearch search{options_.drift_samples, options_.max_drift_depth};
+    for (int i = 0; i < nzones_; ++i)
+      if (!drift_clear(drift_, zones_[i], r, v, rules_.passive_safety.horizon_s, options_.distance_margin_m, pos_err_m,
+                       rules_.passive_safety.velocity_error_mps, search))
+        return false;
     return true;
   }
 
@@ -337,7 +286,7 @@ class ApproachConstraints {
       }
       const double dt = (i + 1 < times_s.size() && i < times_s.size()) ? times_s[i + 1] - times_s[i] : 0.0;
       if (!(dt > 0.0)) continue;
-      const Hermite h(x, states[i + 1], dt);
+      const EdgeHermite h(x, states[i + 1], dt);
       const double n = std::ceil(h.length_bound() / res);
       const int steps = n >= 4096.0 ? 4096 : std::max(1, static_cast<int>(n));
       for (int k = 1; k < steps; ++k) {
@@ -364,53 +313,7 @@ class ApproachConstraints {
     bool cone = true, speed = true, keep_out = true;
   };
 
-  //! Cubic Hermite curve of an edge (positions and velocities at its ends, s in [0, 1]) and the
-  //! slerp of its attitudes.
-  struct Hermite {
-    Eigen::Vector3d p0, p1, m0, m1;  // m = v dt
-    double dt;
-    Eigen::Quaterniond q0, q1;
-    Hermite(const State& a, const State& b, double dt_s) noexcept
-        : p0(a.segment<3>(kPos)), p1(b.segment<3>(kPos)), m0(a.segment<3>(kVel) * dt_s),
-          m1(b.segment<3>(kVel) * dt_s), dt(dt_s),
-          q0(a[kQuat], a[kQuat + 1], a[kQuat + 2], a[kQuat + 3]),
-          q1(b[kQuat], b[kQuat + 1], b[kQuat + 2], b[kQuat + 3]) {
-      q0.normalize();
-      q1.normalize();
-    }
-    Eigen::Vector3d position(double s) const noexcept {
-      const double s2 = s * s, s3 = s2 * s;
-      return (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * m0 + (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * m1;
-    }
-    Eigen::Vector3d velocity(double s) const noexcept {
-      const double s2 = s * s;
-      return ((6 * s2 - 6 * s) * p0 + (3 * s2 - 4 * s + 1) * m0 + (-6 * s2 + 6 * s) * p1 + (3 * s2 - 2 * s) * m1) / dt;
-    }
-    Eigen::Vector4d attitude(double s) const noexcept {
-      const Eigen::Quaterniond q = q0.slerp(s, q1);
-      return Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
-    }
-    //! An upper bound of the curve's length: its speed is bounded by the control points' hull.
-    double length_bound() const noexcept {
-      // Bezier control points b0 = p0, b1 = p0 + m0/3, b2 = p1 - m1/3, b3 = p1: length <= polygon.
-      const Eigen::Vector3d b1 = p0 + m0 / 3.0, b2 = p1 - m1 / 3.0;
-      return (b1 - p0).norm() + (b2 - b1).norm() + (p1 - b2).norm();
-    }
-    //! Largest distance of the curve from p0 (hull bound) and largest speed bound (m/s).
-    double reach_from_start() const noexcept {
-      const Eigen::Vector3d b1 = p0 + m0 / 3.0, b2 = p1 - m1 / 3.0;
-      return std::fmax(std::fmax((b1 - p0).norm(), (b2 - p0).norm()), (p1 - p0).norm());
-    }
-    double speed_bound() const noexcept {
-      // The derivative is a quadratic Bezier with control points 3(b1-b0), 3(b2-b1), 3(b3-b2).
-      const Eigen::Vector3d b1 = p0 + m0 / 3.0, b2 = p1 - m1 / 3.0;
-      return 3.0 * std::fmax(std::fmax((b1 - p0).norm(), (b2 - b1).norm()), (p1 - b2).norm()) / dt;
-    }
-  };
-
-  bool passive_on() const noexcept {
-    return rules_.enabled && rules_.passive_safety.enabled && rules_.keep_out.enabled;
-  }
+  bool passive_on() const noexcept { return rules_.enabled && rules_.passive_safety.enabled && nzones_ > 0; }
 
   static double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) noexcept {
     return std::atan2(a.cross(b).norm(), a.dot(b));
@@ -420,13 +323,6 @@ class ApproachConstraints {
     e.normalize();
     return e.toRotationMatrix();
   }
-  static double line_min_distance(const Eigen::Vector3d& rel, const Eigen::Vector3d& v, double H) noexcept {
-    const double vv = v.squaredNorm();
-    double t = vv > 0.0 ? -rel.dot(v) / vv : 0.0;
-    t = std::fmin(std::fmax(t, 0.0), H);
-    return (rel + v * t).norm();
-  }
-
   //! The cone, speed and keep-out rules at one point, with the planner's margins.
   PointFlags point_flags(const Eigen::Vector3d& r, const Eigen::Vector3d& v) const noexcept {
     PointFlags f;
@@ -434,14 +330,17 @@ class ApproachConstraints {
     const double rho = rel.norm();
     bool corridor = false;
     if (rules_.cone.enabled && rho <= rules_.cone.range_m) {
-      const double ang = rho < kTinyRange ? 0.0 : angle_between(rel, rules_.port_axis);
+      const double ang = corridor_angle(r);
       corridor = ang <= rules_.cone.half_angle_rad;
-      f.cone = ang <= rules_.cone.half_angle_rad - options_.cone_margin_rad || rho < kTinyRange;
+      f.cone = ang <= rules_.cone.half_angle_rad - options_.cone_margin_rad || (r - apex_).norm() < kTinyRange;
     }
     if (rules_.closing_speed.enabled && rho >= kTinyRange)
       f.speed = -v.dot(rel) / rho <= rules_.closing_speed.limit_mps(rho) - options_.speed_margin_mps;
-    if (rules_.keep_out.enabled && !corridor)
-      f.keep_out = (r - rules_.keep_out.center_m).norm() >= rules_.keep_out.radius_m + options_.distance_margin_m;
+    if (!corridor)
+      for (int i = 0; i < nzones_ && f.keep_out; ++i) {
+        const double need = options_.distance_margin_m;
+        f.keep_out = zones_[i].distance_lower_bound(r) >= need || zones_[i].signed_distance(r) >= need;
+      }
     return f;
   }
 
@@ -449,7 +348,7 @@ class ApproachConstraints {
     if (!rules_.enabled) return true;
     if (first_violation(to) != ApproachRule::None) return false;
     if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return true;  // a zero-length edge: `to` alone
-    const Hermite h(from, to, dt_s);
+    const EdgeHermite h(from, to, dt_s);
     // Whole-curve bounds: skip the sampling when no rule can bite anywhere along the edge.
     const double reach = h.reach_from_start();
     const Eigen::Vector3d p0 = h.p0;
@@ -458,9 +357,8 @@ class ApproachConstraints {
     bool near = false;
     if (rules_.cone.enabled && rho_min <= rules_.cone.range_m) near = true;
     if (rules_.plume.enabled && u != nullptr && rho_min <= rules_.plume.range_m) near = true;
-    if (rules_.keep_out.enabled &&
-        (p0 - rules_.keep_out.center_m).norm() - reach <= rules_.keep_out.radius_m + options_.distance_margin_m)
-      near = true;
+    for (int i = 0; i < nzones_ && !near; ++i)
+      if (zones_[i].distance_lower_bound(p0) - reach <= options_.distance_margin_m) near = true;
     if (rules_.closing_speed.enabled &&
         h.speed_bound() > rules_.closing_speed.limit_mps(rho_min) - options_.speed_margin_mps)
       near = true;
@@ -483,6 +381,10 @@ class ApproachConstraints {
   }
 
   ApproachRules rules_{};
+  approach_geometry::ZoneFrame zones_[kMaxZonesTotal];
+  int nzones_ = 0;
+  Eigen::Vector3d apex_ = Eigen::Vector3d::Zero();  // the cone's apex, T
+  FreeDrift drift_{};
   const char* invalid_ = nullptr;
   ApproachCheckOptions options_{};
   double n_ = 0.0;

@@ -124,12 +124,12 @@ struct ObstacleFieldOptions {
     Eigen::Vector3d axis = Eigen::Vector3d::UnitX();   //!< unit, out of the port, T
     double half_angle_rad = 0.0;
     double range_m = 0.0;
+    double apex_offset_m = 0.0;  //!< the cone's apex lies this far behind the port (approach.hpp)
     bool contains(const Eigen::Vector3d& r) const noexcept {
       if (!enabled) return false;
-      const Eigen::Vector3d rel = r - port_m;
-      const double rho = rel.norm();
-      if (rho > range_m) return false;
-      if (rho < 1e-9) return true;
+      if ((r - port_m).norm() > range_m) return false;
+      const Eigen::Vector3d rel = r - (port_m - apex_offset_m * axis);
+      if (rel.norm() < 1e-9) return true;
       return std::atan2(rel.cross(axis).norm(), rel.dot(axis)) <= half_angle_rad;
     }
   } contact;
@@ -672,6 +672,7 @@ inline ObstacleFieldOptions obstacle_field_options(const Problem& problem) noexc
     o.contact.axis = a.port_axis;
     o.contact.half_angle_rad = a.cone.half_angle_rad;
     o.contact.range_m = a.cone.range_m;
+    o.contact.apex_offset_m = a.cone.apex_offset_m;
   }
   return o;
 }

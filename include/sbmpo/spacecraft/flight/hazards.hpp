@@ -15,6 +15,7 @@
 //! State&) const` (m; < 0 inside): the supervisor ranks avoidance manoeuvres by it. All queries
 //! are noexcept, allocation-free and bounded.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <type_traits>
@@ -28,10 +29,10 @@
 
 namespace sbmpo::spacecraft {
 
-//! The keep-out sphere of a set of approach rules as a hazard: |r - center| >= radius +
+//! The keep-out zones of a set of approach rules as a hazard: signed distance >= the
 //! distance margin outside the corridor (approach.hpp), at states and along edges. An edge is
 //! checked on its chord with the sag allowance |v_b - v_a| dt / 8 (the largest distance of a
-//! constant-acceleration arc from its chord); no sphere, or rules off: everything is clear.
+//! constant-acceleration arc from its chord); no zone, or rules off: everything is clear.
 class KeepOutHazard {
  public:
   KeepOutHazard() = default;
@@ -44,17 +45,30 @@ class KeepOutHazard {
     if (!active()) return true;
     if (!state_valid(to)) return false;
     const Eigen::Vector3d a = from.segment<3>(kPos), b = to.segment<3>(kPos);
-    const Eigen::Vector3d c = rules_->rules().keep_out.center_m;
     if (rules_->in_corridor(a) && rules_->in_corridor(b)) return true;
     const Eigen::Vector3d ab = b - a;
-    const double L2 = ab.squaredNorm();
-    const double s = L2 > 0.0 ? std::fmin(1.0, std::fmax(0.0, (c - a).dot(ab) / L2)) : 0.0;
-    const Eigen::Vector3d p = a + s * ab;
-    if (rules_->in_corridor(p)) return true;
     const double sag = (to.segment<3>(kVel) - from.segment<3>(kVel)).norm() * std::fabs(dt_s) / 8.0;
-    return (p - c).norm() - sag >= rules_->rules().keep_out.radius_m + margin_m();
+    for (int i = 0; i < rules_->num_zones(); ++i) {
+      const auto& z = rules_->zone(i);
+      if (z.kind == KeepOutZone::Kind::Sphere) {  // the chord's point closest to the centre
+        const double L2 = ab.squaredNorm();
+        const double s = L2 > 0.0 ? std::fmin(1.0, std::fmax(0.0, (z.center - a).dot(ab) / L2)) : 0.0;
+        const Eigen::Vector3d p = a + s * ab;
+        if (!rules_->in_corridor(p) && z.signed_distance(p) - sag < margin_m()) return false;
+        continue;
+      }
+      // An ellipsoid: the chord's points 0.1 m apart (at most 256), each in the corridor or
+      // clear by the margin, the sag and half the spacing (the distance is 1-Lipschitz).
+      const int k = std::max(1, std::min(256, static_cast<int>(std::ceil(ab.norm() / 0.1))));
+      const double half = 0.5 * ab.norm() / k;
+      for (int j = 0; j <= k; ++j) {
+        const Eigen::Vector3d p = a + (static_cast<double>(j) / k) * ab;
+        if (!rules_->in_corridor(p) && z.signed_distance(p) - sag - half < margin_m()) return false;
+      }
+    }
+    return true;
   }
-  //! |r - center| - radius (m), +inf inside the corridor or without a sphere.
+  //! The least signed distance to a keep-out zone (m), +inf inside the corridor or without zones.
   double min_clearance(const State& x) const noexcept {
     if (!active()) return std::numeric_limits<double>::infinity();
     return rules_->keep_out_margin_m(x.segment<3>(kPos));
@@ -62,7 +76,7 @@ class KeepOutHazard {
 
  private:
   bool active() const noexcept {
-    return rules_ != nullptr && rules_->enabled() && rules_->rules().keep_out.enabled;
+    return rules_ != nullptr && rules_->enabled() && rules_->num_zones() > 0;
   }
   double margin_m() const noexcept { return rules_->options().distance_margin_m; }
   const ApproachConstraints* rules_ = nullptr;
