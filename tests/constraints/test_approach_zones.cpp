@@ -164,4 +164,40 @@ TEST(ApproachZones, VelocityErrorCertificateAgainstSampling) {
   EXPECT_TRUE(sc::drift_clear(line, s, Vector3d(11.5, -50.0, 0.0), Vector3d(0.0, 0.1, 0.0), 1000.0, 0.0, 0.0, 0.001));
 }
 
+// Passive safety between waypoints: an edge whose end states drift clear of the sphere while
+// the drift from its middle crosses it (the free-space fly-around gap of issue 22).
+TEST(ApproachZones, PassiveSafetyBetweenWaypoints) {
+  sc::ApproachRules a;
+  a.enabled = true;
+  a.port_position_m = Vector3d(0.0, -2.0, 0.0);
+  a.port_axis = Vector3d(0.0, -1.0, 0.0);
+  a.keep_out = {true, Vector3d::Zero(), 10.0};
+  a.passive_safety = {true, 2000.0};
+  const sc::State xa = make_state(Vector3d(12.0, -41.0, 0.0), Vector3d(0.03, 0.1, 0.0));
+  const sc::State xb = make_state(Vector3d(11.4, -39.0, 0.0), Vector3d(-0.09, 0.1, 0.0));
+  const sc::ApproachConstraints c(a, sc::SpacecraftParams{}, 0.0, exact());
+  ASSERT_TRUE(c.state_valid(xa));
+  ASSERT_TRUE(c.state_valid(xb));
+  EXPECT_FALSE(c.edge_valid(xa, xb, 20.0)) << "the drift from the edge's middle enters the sphere";
+  sc::ApproachCheckOptions waypoints_only = exact();
+  waypoints_only.passive_spacing_s = 0.0;
+  EXPECT_TRUE(sc::ApproachConstraints(a, sc::SpacecraftParams{}, 0.0, waypoints_only).edge_valid(xa, xb, 20.0));
+  // The report's margin is the least over the interior states, below both ends'.
+  const sc::ApproachMargins m = c.margins_along({xa, xb}, {sc::Control::Zero()}, {0.0, 20.0});
+  EXPECT_LT(m.passive_safety_m, 0.0);
+  EXPECT_GT(std::fmin(c.passive_safety_margin_m(xa.segment<3>(sc::kPos), xa.segment<3>(sc::kVel)),
+                      c.passive_safety_margin_m(xb.segment<3>(sc::kPos), xb.segment<3>(sc::kVel))),
+            5.0);
+  // Brute force: drift from the edge's Hermite states every 0.05 s; the report (states 1 s apart)
+  // agrees to what 1 s of the edge can change.
+  const sc::EdgeHermite h(xa, xb, 20.0);
+  double brute = 1e300;
+  for (int k = 0; k <= 400; ++k) {
+    const Vector3d r = h.position(k / 400.0), v = h.velocity(k / 400.0);
+    for (int i = 0; i <= 4000; ++i) brute = std::fmin(brute, (r + v * (2000.0 * i / 4000)).norm() - 10.0);
+  }
+  EXPECT_NEAR(m.passive_safety_m, brute, 0.25);
+  EXPECT_GE(m.passive_safety_m, brute - 0.01);  // brute samples the drift time every 0.5 s
+}
+
 }  // namespace

@@ -258,27 +258,47 @@ def passive_safety_rule(ap, n, rows_t, rows_r, rows_v, rows_index, tol_m):
     if len(rows_r) == 0:
         return _worst(np.zeros(0), [], [], "m", tol_m, extra)
     rows_r, rows_v = np.asarray(rows_r, float), np.asarray(rows_v, float)
-    errors = [np.zeros(3)] + ([sigma * e for e in velocity_error_directions()] if sigma > 0 else [])
     best = np.full(len(rows_r), np.inf)
     best_t = np.zeros(len(rows_r))
     best_zone = np.zeros(len(rows_r), dtype=int)
-    for e in errors:
-        v = rows_v + e
+
+    def drift(sel, e):
+        v = rows_v[sel] + e
         for zi, z in enumerate(zones):
             if n == 0.0 and z["kind"] == "sphere":
-                d, t = _line_min_distance(rows_r - z["center"], v, horizon)
+                d, t = _line_min_distance(rows_r[sel] - z["center"], v, horizon)
                 d = d - z["semi_axes_m"][0]
             else:
-                d, t = _drift_min_signed_distance(n, rows_r, v, z, horizon)
-            better = d < best
-            best = np.where(better, d, best)
-            best_t = np.where(better, t, best_t)
-            best_zone = np.where(better, zi, best_zone)
+                d, t = _drift_min_signed_distance(n, rows_r[sel], v, z, horizon)
+            idx = np.nonzero(sel)[0]
+            better = d < best[idx]
+            best[idx[better]], best_t[idx[better]], best_zone[idx[better]] = d[better], t[better], zi
+
+    drift(np.ones(len(rows_r), dtype=bool), np.zeros(3))
+    if sigma > 0.0:
+        # An error e moves the drift by Phi_rv(t) e, at most sigma * max_t ||Phi_rv(t)||_2 (the
+        # largest singular value, here on a 1 s grid plus 1 % for between the samples): only the
+        # states whose nominal margin is below that (plus the tolerance) can fail; drift them
+        # with each sampled error.
+        reach = sigma * 1.01 * _max_velocity_gain(n, horizon)
+        sel = best < reach + tol_m
+        for e in velocity_error_directions():
+            if np.any(sel):
+                drift(sel, sigma * e)
     res = _worst(best, rows_t, rows_index, "m", tol_m, extra)
     k = int(np.argmin(best))
     res.update({"min_distance_m": float(best[k]), "drift_time_s": float(best_t[k]),
                 "zone": int(best_zone[k])})
     return res
+
+
+def _max_velocity_gain(n, horizon):
+    """max over [0, horizon] (1 s grid) of the largest singular value of Phi_rv(t): the unit
+    velocity responses of dynamics.free_drift from the origin, stacked."""
+    t = np.linspace(0.0, horizon, int(math.ceil(horizon)) + 1)
+    cols = [dyn.free_drift(n, np.zeros(3), np.eye(3)[k], t)[0] for k in range(3)]   # (T, 3) each
+    m = np.stack(cols, axis=-1)                                                    # (T, 3, 3)
+    return float(np.linalg.svd(m, compute_uv=False).max())
 
 
 def _line_min_distance(rel, v, horizon):

@@ -9,7 +9,8 @@ frame with the point y reflected into the first octant, the closest surface poin
 x_i = a_i^2 y_i / (a_i^2 + t) where t solves g(t) = sum_i (a_i y_i / (a_i^2 + t))^2 = 1 on
 t > -min a_i^2 (g decreases there when every y_i > 0). A zero coordinate is moved to 1e-12 a_i
 first, which changes the distance by at most that much and keeps g strictly monotone. The root is
-found by vectorised bisection on a bracket [-min a^2 + tiny, |a * y|] (100 halvings).
+found by vectorised bisection on a bracket [-min a^2, |a * y|] (64 halvings: the bracket
+shrinks below 1e-15 of its size).
 """
 import numpy as np
 
@@ -44,7 +45,7 @@ def _ellipsoid_distance(y, a):
     a2 = a * a
     lo = np.full(len(y), -a2.min())
     hi = np.maximum(np.linalg.norm(a * y, axis=1), 1e-300)
-    for _ in range(100):
+    for _ in range(64):
         mid = 0.5 * (lo + hi)
         g = np.sum((a * y / (a2 + mid[:, None])) ** 2, axis=1)
         big = g > 1.0

@@ -16,12 +16,15 @@
 //!  - plume: within plume.range_m of the port, for every body axis k with |u_k| > 1e-9
 //!    max_thrust_k, the exhaust direction -sign(u_k) R(q) e_k makes an angle >= half_angle with
 //!    (p - r)/rho;
-//!  - passive safety: from every planner state (waypoint) outside the corridor, free drift (no
+//!  - passive safety: from every state of the path outside the corridor, free drift (no
 //!    thrust) for horizon_s, from the state and from every velocity within
 //!    passive_safety.velocity_error_mps of it, stays out of every zone (approach_drift.hpp).
 //!
 //! ### How they are applied
 //!  - state_valid(x): cone, closing speed and keep-out at x, and passive safety from x.
+//!  - both edge_valid: passive safety also from the edge's interior Hermite states, at most
+//!    passive_spacing_s (1 s) apart (at most 256 per edge), before any other test: the rule holds
+//!    between the waypoints too, sampled at that spacing (not bounded in between).
 //!  - edge_valid(from, u, to, dt): `to` as state_valid does (`from` was checked when it was
 //!    created), and cone, closing speed, keep-out and plume at points of the edge spaced at most
 //!    `resolution_m` apart (at most `max_points_per_edge`; a longer edge is rejected). Between
@@ -72,6 +75,9 @@ struct ApproachCheckOptions {
   int max_points_per_edge = 2048;     //!< an edge needing more points is rejected
   int drift_samples = 64;             //!< HCW drift: initial intervals over the horizon
   int max_drift_depth = 16;           //!< HCW drift: bisection depth of an undecided interval
+  //! Passive safety between an edge's end states: from its Hermite states at most this far
+  //! apart in time, s (at most 256 per edge; 0: only at the states the planner creates).
+  double passive_spacing_s = 1.0;
 };
 
 //! The worst margin of each rule along a trajectory (margins_along); NaN: the rule is off or no
@@ -261,7 +267,8 @@ class ApproachConstraints {
   //! The worst exact margin of each rule along a trajectory (states, the controls held after
   //! each, their times): at every state and at points of each edge no farther apart than
   //! resolution_m (at most 4096 per edge) on the Hermite curve (file comment); passive safety
-  //! at every state. Degrees for the angles. For summaries; allocation-free, not bounded.
+  //! at every state and at interior Hermite states at least every second (at most 256 per edge),
+  //! so the reported margin is the least over the whole path at that spacing. Degrees for the angles. For summaries; allocation-free, not bounded.
   ApproachMargins margins_along(const std::vector<State>& states, const std::vector<Control>& controls,
                                 const std::vector<double>& times_s, double resolution_m = 0.0) const noexcept {
     ApproachMargins m;
@@ -287,6 +294,11 @@ class ApproachConstraints {
       const double dt = (i + 1 < times_s.size() && i < times_s.size()) ? times_s[i + 1] - times_s[i] : 0.0;
       if (!(dt > 0.0)) continue;
       const EdgeHermite h(x, states[i + 1], dt);
+      const int pieces = passive_on() ? std::max(passive_pieces(dt), static_cast<int>(std::fmin(256.0, std::ceil(dt)))) : 1;
+      for (int k = 1; k < pieces; ++k) {  // passive safety between the states, at least every 1 s
+        const double s = static_cast<double>(k) / pieces;
+        passive = std::fmin(passive, passive_safety_margin_m(h.position(s), h.velocity(s)));
+      }
       const double n = std::ceil(h.length_bound() / res);
       const int steps = n >= 4096.0 ? 4096 : std::max(1, static_cast<int>(n));
       for (int k = 1; k < steps; ++k) {
@@ -344,11 +356,28 @@ class ApproachConstraints {
     return f;
   }
 
+  //! How many pieces an edge is cut into for passive safety between its ends.
+  int passive_pieces(double dt_s) const noexcept {
+    if (!(options_.passive_spacing_s > 0.0) || !(dt_s > 0.0)) return 1;
+    const double k = std::ceil(dt_s / options_.passive_spacing_s);
+    return k >= 256.0 ? 256 : std::max(1, static_cast<int>(k));
+  }
+  //! Passive safety from the edge's interior Hermite states (passive_spacing_s apart).
+  bool path_passively_safe(const EdgeHermite& h) const noexcept {
+    const int K = passive_pieces(h.dt);
+    for (int k = 1; k < K; ++k) {
+      const double s = static_cast<double>(k) / K;
+      if (!passively_safe(h.position(s), h.velocity(s))) return false;
+    }
+    return true;
+  }
+
   bool edge_check(const State& from, const Control* u, const State& to, double dt_s) const noexcept {
     if (!rules_.enabled) return true;
     if (first_violation(to) != ApproachRule::None) return false;
     if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return true;  // a zero-length edge: `to` alone
     const EdgeHermite h(from, to, dt_s);
+    if (passive_on() && !path_passively_safe(h)) return false;
     // Whole-curve bounds: skip the sampling when no rule can bite anywhere along the edge.
     const double reach = h.reach_from_start();
     const Eigen::Vector3d p0 = h.p0;
