@@ -175,7 +175,9 @@ TEST(ApproachZones, PassiveSafetyBetweenWaypoints) {
   a.passive_safety = {true, 2000.0};
   const sc::State xa = make_state(Vector3d(12.0, -41.0, 0.0), Vector3d(0.03, 0.1, 0.0));
   const sc::State xb = make_state(Vector3d(11.4, -39.0, 0.0), Vector3d(-0.09, 0.1, 0.0));
-  const sc::ApproachConstraints c(a, sc::SpacecraftParams{}, 0.0, exact());
+  sc::ApproachCheckOptions whole_path = exact();
+  whole_path.passive_spacing_s = 1.0;
+  const sc::ApproachConstraints c(a, sc::SpacecraftParams{}, 0.0, whole_path);
   ASSERT_TRUE(c.state_valid(xa));
   ASSERT_TRUE(c.state_valid(xb));
   EXPECT_FALSE(c.edge_valid(xa, xb, 20.0)) << "the drift from the edge's middle enters the sphere";
