@@ -98,6 +98,19 @@ if(SBMPO_BUILD_CLI)
   add_subdirectory(src)
 endif()
 
+# ---- Python: the `sbmpo` module (pybind11 + NumPy from Debian, for /usr/bin/python3; python/) --
+# ON by default when pybind11 is found. The interpreter is /usr/bin/python3 unless
+# -DPython3_EXECUTABLE says otherwise (the python3 first on PATH may lack numpy).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the sbmpo module is built for")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+cmake_dependent_option(SBMPO_BUILD_PYTHON "Build the Python module sbmpo (needs pybind11, numpy, sbmpo::io, the CLI sources)" ON
+                       "pybind11_FOUND;SBMPO_BUILD_IO;SBMPO_BUILD_CLI" OFF)
+
 if(SBMPO_BUILD_TESTS)
   include(CTest)
   if(BUILD_TESTING)
@@ -114,4 +127,8 @@ endif()
 
 if(SBMPO_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+
+if(SBMPO_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

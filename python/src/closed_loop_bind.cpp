@@ -1,0 +1,260 @@
+//! @file closed_loop_bind.cpp
+//! The closed loop for Python: fly_runs() flies runs of a scenario's closed_loop campaign from a
+//! nominal plan (spacecraft/closed_loop.hpp's simulate_run, set up as src/campaign.cpp sets it
+//! up, GIL released), and summarize() reduces the runs' records into the campaign JSON
+//! (spacecraft::summarize + io::campaign_json: the CLI's statistics, computed by the same code).
+//! A run's record is a plain dict (picklable, so Dask can carry it): every RunOutcome field the
+//! summary reads, and `row`, the run's NAME.runs.csv line.
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include "bind.hpp"
+#include "sbmpo/io/campaign_csv.hpp"
+#include "sbmpo/io/campaign_json.hpp"
+#include "sbmpo/spacecraft/closed_loop.hpp"
+
+namespace sbmpo::python {
+
+namespace {
+
+namespace sc = sbmpo::spacecraft;
+using app::Environment;
+
+// The same set-up as src/campaign.cpp (its helpers are private to that file).
+sc::Dispersions library_dispersions(const io::ClosedLoopSettings::Dispersions& d) {
+  constexpr double deg = 3.14159265358979323846 / 180.0;
+  sc::Dispersions o;
+  o.start_position_m = d.start_position_m;
+  o.start_velocity_mps = d.start_velocity_mps;
+  o.start_attitude_rad = d.start_attitude_deg * deg;
+  o.start_angular_velocity_radps = d.start_angular_velocity_deg_s * deg;
+  o.navigation_position_m = d.navigation_position_m;
+  o.navigation_velocity_mps = d.navigation_velocity_mps;
+  o.navigation_attitude_rad = d.navigation_attitude_deg * deg;
+  o.navigation_angular_velocity_radps = d.navigation_angular_velocity_deg_s * deg;
+  o.thrust_scale = d.thrust_scale;
+  o.thrust_misalignment_rad = d.thrust_misalignment_deg * deg;
+  o.torque_scale = d.torque_scale;
+  return o;
+}
+
+sc::Problem replanning_problem(const sc::Problem& problem, const io::ClosedLoopSettings& cl) {
+  sc::Problem p = problem;
+  p.planner.time_budget_s = cl.replan_budget_s;
+  p.planner.improve_iterations = cl.replan_improve_iterations;
+  for (double* t : {&p.goal.tolerance.position_m, &p.goal.tolerance.velocity_mps, &p.goal.tolerance.attitude_rad,
+                    &p.goal.tolerance.angular_velocity_radps})
+    *t *= cl.replan_goal_scale;
+  return p;
+}
+
+//! The scenario's closed_loop settings with the seed override (the CLI's --seed: the campaign's
+//! seed and the planner's), or ScenarioError when the block is missing.
+io::ClosedLoopSettings campaign_settings(io::LoadedScenario& s, std::optional<std::uint64_t> seed) {
+  if (!s.closed_loop)
+    throw io::ScenarioError(s.file, "closed_loop", "missing: a campaign needs a closed_loop block in the scenario "
+                                                   "(runs, seed, replan_every_s, dispersions)");
+  io::ClosedLoopSettings cl = *s.closed_loop;
+  if (seed) {
+    cl.seed = *seed;
+    s.problem.planner.seed = *seed;
+  }
+  return cl;
+}
+
+py::array_t<double> rows_of(const std::vector<Eigen::Matrix<double, 6, 1>>& v) {
+  py::array_t<double> a({static_cast<py::ssize_t>(v.size()), py::ssize_t{6}});
+  auto w = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int k = 0; k < 6; ++k) w(static_cast<py::ssize_t>(i), k) = v[i][k];
+  return a;
+}
+
+py::dict record_of(const sc::RunOutcome& r, const std::string& row, bool keep_trajectory) {
+  py::dict d;
+  d["index"] = r.index;
+  d["seed"] = r.seed;
+  d["success"] = r.success;
+  d["in_goal"] = r.in_goal;
+  d["collision_free"] = r.collision_free;
+  d["obstacle_contact"] = r.obstacle_contact;
+  d["rule_violation"] = r.rule_violation;
+  d["aborted"] = r.aborted;
+  d["first_violation_time_s"] = r.first_violation_time_s;
+  d["duration_s"] = r.duration_s;
+  d["delta_v_mps"] = r.delta_v_mps;
+  d["final_position_error_m"] = r.final_errors.position_m;
+  d["final_velocity_error_mps"] = r.final_errors.velocity_mps;
+  d["final_attitude_error_rad"] = r.final_errors.attitude_rad;
+  d["final_angular_velocity_error_radps"] = r.final_errors.angular_velocity_radps;
+  d["min_clearance_m"] = r.min_clearance_m;
+  d["replans"] = r.replans;
+  d["replans_unsolved"] = r.replans_unsolved;
+  d["replans_warm"] = r.replans_warm;
+  d["replan_latency_s"] = r.replan_latency_s;
+  d["initial_plan_solved"] = r.initial_plan_solved;
+  d["initial_plan_attempted"] = r.initial_plan_attempted;
+  d["initial_plan_latency_s"] = r.initial_plan_latency_s;
+  d["row"] = row;
+  if (keep_trajectory) {
+    app::Planner::ResultType tr;
+    tr.states = r.states;
+    tr.times_s = r.times_s;
+    py::dict a = trajectory_arrays(tr);
+    d["t"] = a["t"];
+    d["x"] = a["x"];
+    d["u_applied"] = rows_of(r.applied);
+    d["u_commanded"] = rows_of(r.commanded);
+  }
+  return d;
+}
+
+sc::RunOutcome outcome_of(const py::dict& d) {
+  sc::RunOutcome r;
+  const auto get = [&](const char* k) {
+    if (!d.contains(k)) throw py::key_error(std::string("run record: missing '") + k + "'");
+    return d[k];
+  };
+  r.index = get("index").cast<int>();
+  r.seed = get("seed").cast<std::uint64_t>();
+  r.success = get("success").cast<bool>();
+  r.in_goal = get("in_goal").cast<bool>();
+  r.collision_free = get("collision_free").cast<bool>();
+  r.obstacle_contact = get("obstacle_contact").cast<bool>();
+  r.rule_violation = get("rule_violation").cast<bool>();
+  r.aborted = get("aborted").cast<bool>();
+  r.first_violation_time_s = get("first_violation_time_s").cast<double>();
+  r.duration_s = get("duration_s").cast<double>();
+  r.delta_v_mps = get("delta_v_mps").cast<double>();
+  r.final_errors.position_m = get("final_position_error_m").cast<double>();
+  r.final_errors.velocity_mps = get("final_velocity_error_mps").cast<double>();
+  r.final_errors.attitude_rad = get("final_attitude_error_rad").cast<double>();
+  r.final_errors.angular_velocity_radps = get("final_angular_velocity_error_radps").cast<double>();
+  r.min_clearance_m = get("min_clearance_m").cast<double>();
+  r.replans = get("replans").cast<int>();
+  r.replans_unsolved = get("replans_unsolved").cast<int>();
+  r.replans_warm = get("replans_warm").cast<int>();
+  r.replan_latency_s = get("replan_latency_s").cast<std::vector<double>>();
+  r.initial_plan_solved = get("initial_plan_solved").cast<bool>();
+  r.initial_plan_attempted = get("initial_plan_attempted").cast<bool>();
+  r.initial_plan_latency_s = get("initial_plan_latency_s").cast<double>();
+  return r;
+}
+
+//! Fly runs `indices` of the campaign from the nominal plan (t, x, u): one record per run.
+py::list fly_runs(const ProblemHandle& h, const py::object& t, const py::object& x, const py::object& u,
+                  const std::vector<int>& indices, bool open_loop, std::optional<std::uint64_t> seed,
+                  bool keep_trajectories) {
+  io::LoadedScenario s = h.s;
+  const io::ClosedLoopSettings cl = campaign_settings(s, seed);
+  for (const int k : indices)
+    if (k < 0 || k >= cl.runs)
+      throw py::value_error("closed_loop.runs: run " + std::to_string(k) + " is beyond the campaign's " +
+                            std::to_string(cl.runs) + " runs (0 .. " + std::to_string(cl.runs - 1) + ")");
+  const app::Planner::ResultType nominal = result_from_arrays(t, x, u);
+  const sc::Problem& problem = s.problem;
+  sc::Problem truth_problem = problem;  // touching is failing: no margin
+  truth_problem.planner.clearance_m = 0.0;
+  truth_problem.planner.imminent_collision = false;
+  Environment truth_env, env;
+  if (const sc::ProblemError e = app::build_environment(truth_problem, truth_env))
+    throw io::ScenarioError(s.file, e.field, e.message);
+  const sc::Problem replan_problem = replanning_problem(problem, cl);
+  if (const sc::ProblemError e = app::build_environment(replan_problem, env))
+    throw io::ScenarioError(s.file, e.field, e.message);
+  app::Planner planner;
+  if (const sc::ProblemError e = planner.configure(replan_problem, std::move(env)))
+    throw io::ScenarioError(s.file, e.field, e.message);
+  sc::ClosedLoopOptions opt;
+  opt.dispersions = library_dispersions(cl.dispersions);
+  opt.replan = !open_loop;
+  opt.replan_every_s = cl.replan_every_s;
+  opt.replan_budget_s = cl.replan_budget_s;
+  opt.initial_budget_s = problem.planner.time_budget_s;
+  std::vector<sc::RunOutcome> outcomes;
+  std::vector<std::string> rows;
+  {
+    py::gil_scoped_release nogil;
+    const auto fly = [&](auto& facade, const auto& dynamics) {
+      sc::Replanner<Environment, std::decay_t<decltype(dynamics)>> rp(facade);
+      for (const int k : indices) {
+        sc::RunOutcome r = sc::simulate_run(rp, nominal, problem.start, problem.spacecraft, problem.goal,
+                                            problem.planner.model, dynamics, truth_env, opt,
+                                            sc::run_seed(cl.seed, static_cast<std::uint64_t>(k)), k);
+        rows.push_back(io::runs_csv_row(r, io::fnv1a64(io::run_csv_text(r))));
+        if (!keep_trajectories) {
+          std::vector<sc::State>().swap(r.states);
+          std::vector<double>().swap(r.times_s);
+          std::vector<sc::Control>().swap(r.applied);
+          std::vector<sc::Control>().swap(r.commanded);
+        }
+        outcomes.push_back(std::move(r));
+      }
+    };
+    if (problem.dynamics.model == sc::DynamicsChoice::Model::Hcw)
+      fly(*planner.hcw(), sc::Hcw(problem.dynamics.mean_motion_radps, problem.dynamics.gravity_gradient));
+    else
+      fly(*planner.free_space(), sc::FreeSpace{});
+  }
+  py::list out;
+  for (std::size_t i = 0; i < outcomes.size(); ++i) out.append(record_of(outcomes[i], rows[i], keep_trajectories));
+  return out;
+}
+
+//! The campaign JSON of `records` (sorted by run index by the caller), as the CLI writes it.
+py::object summarize(const ProblemHandle& h, const py::list& records, bool open_loop, std::optional<std::uint64_t> seed,
+                     double nominal_delta_v_mps, double nominal_plan_latency_s, double wall_time_s, int jobs,
+                     int run_index, int shard_k, int shard_n) {
+  io::LoadedScenario s = h.s;
+  const io::ClosedLoopSettings cl = campaign_settings(s, seed);
+  std::vector<sc::RunOutcome> outcomes;
+  std::uint64_t digest = io::fnv1a64(io::kRunsHeader);
+  for (const py::handle& rec : records) {
+    const py::dict d = py::reinterpret_borrow<py::dict>(rec);
+    outcomes.push_back(outcome_of(d));
+    digest = io::fnv1a64(d["row"].cast<std::string>(), digest);
+  }
+  const sc::CampaignSummary sum = sc::summarize(outcomes);
+  io::CampaignInfo info;
+  info.scenario_file = s.file;
+  info.name = s.problem.name;
+  info.mode = open_loop ? "open_loop" : "closed_loop";
+  info.dynamics = s.problem.dynamics.model == sc::DynamicsChoice::Model::Hcw ? sc::Hcw::kName : sc::FreeSpace::kName;
+  info.campaign_runs = cl.runs;
+  info.seed = cl.seed;
+  info.planner_seed = s.problem.planner.seed;
+  info.run_index = run_index;
+  info.shard_k = shard_k;
+  info.shard_n = shard_n;
+  info.nominal_delta_v_mps = nominal_delta_v_mps;
+  info.nominal_plan_latency_s = nominal_plan_latency_s;
+  info.wall_time_s = wall_time_s;
+  info.jobs = jobs;
+  info.runs_csv_digest = digest;
+  info.tolerance = s.problem.goal.tolerance;
+  return to_python(io::campaign_json(info, cl, sum, open_loop));
+}
+
+}  // namespace
+
+void bind_closed_loop(py::module_& m) {
+  m.def("fly_runs", &fly_runs, py::arg("problem"), py::arg("t"), py::arg("x"), py::arg("u"), py::arg("indices"),
+        py::arg("open_loop") = false, py::arg("seed") = py::none(), py::arg("keep_trajectories") = false,
+        "Fly runs `indices` of the scenario's closed_loop campaign from the nominal plan (t, x, u); a list of "
+        "per-run records (dicts), GIL released while flying.");
+  m.def("summarize", &summarize, py::arg("problem"), py::arg("records"), py::arg("open_loop") = false,
+        py::arg("seed") = py::none(), py::arg("nominal_delta_v_mps") = 0.0, py::arg("nominal_plan_latency_s") = 0.0,
+        py::arg("wall_time_s") = 0.0, py::arg("jobs") = 1, py::arg("run_index") = -1, py::arg("shard_k") = 0,
+        py::arg("shard_n") = 1,
+        "The campaign JSON (as a dict) of per-run records, by the library's summarize() and the CLI's writer.");
+  m.attr("RUNS_CSV_HEADER") = std::string(io::kRunsHeader);
+}
+
+}  // namespace sbmpo::python
