@@ -4,7 +4,8 @@ find_package(Threads REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 include(SbmpoWarnings)
 
-add_executable(sbmpo-plan main.cpp single.cpp batch.cpp campaign.cpp plan_step.cpp stderr_lines.cpp plot.cpp)
+add_executable(sbmpo-plan main.cpp single.cpp batch.cpp campaign.cpp plan_step.cpp stderr_lines.cpp plot.cpp
+               merge.cpp)
 target_include_directories(sbmpo-plan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sbmpo-plan PRIVATE sbmpo::io CLI11::CLI11 Threads::Threads)
 # Where --plot looks for scripts/plot_trajectory.py: the source tree, then the install prefix.

@@ -13,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "merge.hpp"
 #include "modes.hpp"
 #include "sbmpo/io/output_files.hpp"
 #include "sbmpo/io/text.hpp"
@@ -129,6 +130,14 @@ int run_main(int argc, char** argv) {
   b->add_flag("--quiet", batch.quiet, "no progress line on stderr");
   b->add_option("--seed", batch_seed_text, "override planner.seed of every scenario")->type_name("N");
 
+  sbmpo::app::MergeArgs merge;
+  CLI::App* mg = app.add_subcommand("merge", "merge the --closed-loop --shard K/N output folders of one campaign into one");
+  mg->allow_extras();
+  mg->add_option("dirs", merge.dirs, "the shards' --out folders");
+  mg->add_option("--out", merge.out, "the merged campaign's folder (not one of the shards')")->type_name("DIR");
+  mg->add_flag("--partial", merge.allow_partial, "merge even when some of the campaign's runs are missing");
+  mg->add_flag("--quiet", merge.quiet, "no summary line on stdout");
+
   // '--' ends the options: what follows is scenario files, whatever their names ("batch",
   // "--out"); CLI11 parses what comes before.
   std::vector<char*> before(argv, argv + argc);
@@ -158,6 +167,12 @@ int run_main(int argc, char** argv) {
     if (!batch_seed_text.empty()) batch.seed = parse_seed(batch_seed_text);
     if (!shard_text.empty()) parse_shard(shard_text, batch.shard_k, batch.shard_n);
     return sbmpo::app::run_batch(batch);
+  }
+  if (mg->parsed()) {
+    reject_extras(mg->remaining(), {"--out", "--partial", "--quiet", "--help"}, "merge ");
+    for (const std::string& e : mg->remaining()) merge.dirs.push_back(e);
+    merge.dirs.insert(merge.dirs.end(), after.begin(), after.end());
+    return sbmpo::app::run_merge(merge);
   }
   reject_extras(app.remaining(), {"--out", "--summary", "--plot", "--partial", "--quiet", "--seed", "--help", "--version",
                                   "--closed-loop", "--open-loop", "--jobs", "--shard", "--run"}, "");

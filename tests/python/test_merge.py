@@ -1,0 +1,89 @@
+"""sbmpo-plan merge: --shard K/N outputs merged into one campaign equal to the unsharded one (to
+the rows' 10 significant digits; counts exactly), and the refusals (mixed campaigns, a shard
+twice, missing runs, an edited file, an output that is an input)."""
+import json
+import os
+import shutil
+
+import pytest
+
+from conftest import data
+
+CL6 = data("cl6.yaml")
+# Measured (wall clock) or not recomputable from the rows (merge.cpp's file comment).
+NOT_COMPARED = {"wall_time_s", "jobs", "nominal_plan_latency_s", "replan_latency_s", "runs_csv_fnv1a64",
+                "merged_from", "merge_notes", "scenario"}
+
+
+def close(a, b):
+    if isinstance(a, dict):
+        return a.keys() == b.keys() and all(close(a[k], b[k]) for k in a)
+    if isinstance(a, float) or isinstance(b, float):
+        return a == pytest.approx(b, rel=1e-9, abs=1e-12)
+    return a == b
+
+
+def no_latency(path):
+    return [line.split(",")[:15] + line.split(",")[18:] for line in open(path).read().splitlines()]
+
+
+@pytest.fixture(scope="module")
+def shards(tmp_path_factory):
+    exe = os.environ.get("SBMPO_PLAN")
+    if not exe:
+        pytest.skip("SBMPO_PLAN not set")
+    import subprocess
+    root = tmp_path_factory.mktemp("merge")
+
+    def run(*args):
+        return subprocess.run([exe, *map(str, args)], capture_output=True, text=True, timeout=120)
+    for name, extra in (("all", []), ("s0", ["--shard", "0/3"]), ("s1", ["--shard", "1/3"]), ("s2", ["--shard", "2/3"]),
+                        ("other", ["--shard", "0/3", "--seed", "9"])):
+        res = run(CL6, "--closed-loop", "--out", root / name, "--quiet", "--seed", "5" if name != "other" else "9",
+                  *extra[:2])
+        assert res.returncode in (0, 1), res.stderr
+    return root, run
+
+
+def test_merge_equals_unsharded(shards):
+    root, run = shards
+    res = run("merge", root / "s0", root / "s1", root / "s2", "--out", root / "merged")
+    assert res.returncode in (0, 1), res.stderr
+    whole = json.loads((root / "all" / "cl6.closed_loop.json").read_text())
+    merged = json.loads((root / "merged" / "cl6.closed_loop.json").read_text())
+    assert list(merged)[:len(whole)] == list(whole)  # the same keys, in the same order
+    for k in whole:
+        if k not in NOT_COMPARED:
+            assert close(merged[k], whole[k]), k
+    assert merged["replan_latency_s"]["max"] == pytest.approx(whole["replan_latency_s"]["max"], rel=1) and \
+        merged["replan_latency_s"]["median"] is None
+    assert no_latency(root / "merged" / "cl6.runs.csv") == no_latency(root / "all" / "cl6.runs.csv")
+    for f in sorted(os.listdir(root / "all" / "cl6")):
+        assert (root / "merged" / "cl6" / f).read_bytes() == (root / "all" / "cl6" / f).read_bytes()
+
+
+def test_merge_refusals(shards, tmp_path):
+    root, run = shards
+    res = run("merge", root / "s0", root / "s1", root / "other", "--out", tmp_path / "a")
+    assert res.returncode == 2 and "another campaign" in res.stderr and "seed" in res.stderr
+    assert not (tmp_path / "a").exists()
+    res = run("merge", root / "s0", root / "s0", "--out", tmp_path / "b")
+    assert res.returncode == 2 and "give each shard once" in res.stderr
+    res = run("merge", root / "s0", root / "s1", "--out", tmp_path / "c")
+    assert res.returncode == 2 and "2 of the campaign's 6 runs are missing" in res.stderr
+    res = run("merge", root / "s0", root / "s1", "--partial", "--out", tmp_path / "c")
+    assert res.returncode in (0, 1) and json.loads((tmp_path / "c" / "cl6.closed_loop.json").read_text())["runs"] == 4
+    before = (root / "s0" / "cl6.closed_loop.json").read_bytes()
+    res = run("merge", root / "s0", root / "s1", root / "s2", "--out", root / "s0")
+    assert res.returncode == 2 and "would overwrite the shard file" in res.stderr, res.stderr
+    assert (root / "s0" / "cl6.closed_loop.json").read_bytes() == before
+    edited = tmp_path / "edited"
+    shutil.copytree(root / "s1", edited)
+    with open(edited / "cl6" / "run-001.csv", "a") as f:
+        f.write("0\n")
+    res = run("merge", root / "s0", edited, root / "s2", "--out", tmp_path / "d")
+    assert res.returncode == 2 and "run-001.csv: its FNV-1a digest" in res.stderr
+    res = run("merge", tmp_path, "--out", tmp_path / "e")
+    assert res.returncode == 2 and "holds no NAME.closed_loop.json" in res.stderr
+    res = run("merge", "--out", tmp_path / "e")
+    assert res.returncode == 2 and "no shard folder" in res.stderr
