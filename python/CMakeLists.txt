@@ -7,7 +7,7 @@ include(SbmpoWarnings)
 
 set(SBMPO_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
 pybind11_add_module(sbmpo_python MODULE NO_EXTRAS
-  src/module.cpp src/problem_bind.cpp src/closed_loop_bind.cpp
+  src/module.cpp src/problem_bind.cpp src/closed_loop_bind.cpp src/replanner_bind.cpp
   ${PROJECT_SOURCE_DIR}/src/plan_step.cpp ${PROJECT_SOURCE_DIR}/src/stderr_lines.cpp)
 target_include_directories(sbmpo_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(sbmpo_python PRIVATE sbmpo::io Threads::Threads)

@@ -7,6 +7,8 @@ bash scripts/setup.sh
 BUILD=${SBMPO_BUILD_DIR:-build}
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD" -j"$(nproc)" --target sbmpo-plan
+# The Python module too, when CMake found pybind11 (PYTHONPATH=$BUILD/python, README "Python").
+if grep -q '^SBMPO_BUILD_PYTHON:BOOL=ON' "$BUILD/CMakeCache.txt"; then cmake --build "$BUILD" -j"$(nproc)" --target sbmpo_python; fi
 mkdir -p out
 "$BUILD"/src/sbmpo-plan examples/scenarios/paper-cluttered.yaml \
   --out out/paper-cluttered.csv --summary out/paper-cluttered.json --plot out/paper-cluttered.png

@@ -25,8 +25,8 @@ from ._core import ScenarioError
 
 __version__ = _core.__version__
 
-__all__ = ["Problem", "Result", "RunResult", "ScenarioError", "plan", "simulate_run", "verify", "campaign",
-           "Campaign", "__version__"]
+__all__ = ["Problem", "Result", "RunResult", "Replanner", "ScenarioError", "plan", "simulate_run", "verify",
+           "campaign", "Campaign", "__version__"]
 
 _FIELDS = ("name", "start", "goal_position_m", "goal_velocity_mps", "goal_attitude", "goal_angular_velocity_radps",
            "goal_tolerance_position_m", "goal_tolerance_velocity_mps", "goal_tolerance_attitude_rad",
@@ -325,6 +325,50 @@ def simulate_run(problem, run_index, nominal=None, open_loop=False, seed=None):
     return RunResult(rec)
 
 
+class Replanner:
+    """The library's receding-horizon replanner (spacecraft/replanner.hpp) over one problem, for a
+    closed loop written in Python:
+
+        rp = sbmpo.Replanner(problem)
+        rp.plan(problem.start)                     # or rp.adopt(nominal_result)
+        u, active = rp.control_at(t)               # the control to hold at t (plan clock)
+        out = rp.replan(x_estimate, t, budget_s=0.05)   # warm-started from the plan being flown
+
+    plan() and replan() return a dict: status, solved, adopted (the new plan replaced the one
+    being flown), cost, iterations, planning_time_s and the new plan's t, x, u arrays (a replan
+    that finds nothing keeps the old plan: adopted False). The GIL is released while planning."""
+
+    __slots__ = ("_core",)
+
+    def __init__(self, problem):
+        self._core = _core.Replanner(_as_problem(problem)._core)
+
+    def plan(self, start):
+        """Plan from `start` (13,) and adopt the plan."""
+        return self._core.plan(start)
+
+    def adopt(self, result):
+        """Adopt `result` (a Result, or anything with t, x, u) as the plan being flown; False when it
+        is longer than the replanner's capacity (nothing adopted)."""
+        return self._core.adopt(result.t, result.x, result.u)
+
+    def replan(self, x_now, t_now_s, budget_s=0.0):
+        """Replan from `x_now` (13,) reached at `t_now_s` on the plan clock, within `budget_s` of wall
+        clock (<= 0: the problem's planner.time_budget_s)."""
+        return self._core.replan(x_now, float(t_now_s), float(budget_s))
+
+    def control_at(self, t_s):
+        """(u (6,), active): the control the adopted plan holds at t_s (thrust N, torque N m, body
+        frame); zeros and False after the plan's end."""
+        return self._core.control_at(float(t_s))
+
+    end_time_s = property(lambda self: self._core.end_time_s, doc="When the adopted plan ends (plan clock), s.")
+    plan_time_offset_s = property(lambda self: self._core.plan_time_offset_s,
+                                  doc="The plan clock's time at which the adopted plan's own times start, s.")
+    solved = property(lambda self: self._core.solved, doc="The adopted plan reaches the goal.")
+    adopted = property(lambda self: self._core.adopted, doc="The adopted plan: dict of t, x, u arrays.")
+
+
 def _verifier():
     import importlib
     import sys
@@ -368,4 +412,4 @@ def verify(problem, result, **options):
     return v.verify(scenario, rows, **options)
 
 
-from .campaign import Campaign, campaign  # noqa: E402  (uses the names above)
+from ._campaign import Campaign, campaign  # noqa: E402  (uses the names above)

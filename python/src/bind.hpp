@@ -3,7 +3,7 @@
 //! What the files of the extension `sbmpo._core` share: the problem object Python holds (a loaded
 //! scenario, as the YAML reader returns it), the plan result, and the registration functions of
 //! each file (module.cpp: the module, the error, plan(); problem_bind.cpp: Problem;
-//! closed_loop_bind.cpp: the closed loop and the campaign statistics).
+//! closed_loop_bind.cpp: the closed loop and the campaign statistics; replanner_bind.cpp: Replanner).
 
 #include <string>
 
@@ -43,5 +43,6 @@ app::Planner::ResultType result_from_arrays(const py::object& t, const py::objec
 
 void bind_problem(py::module_& m);
 void bind_closed_loop(py::module_& m);
+void bind_replanner(py::module_& m);
 
 }  // namespace sbmpo::python

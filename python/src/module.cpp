@@ -3,6 +3,7 @@
 //! with the GIL released while it plans) and the conversions the other files share. The public
 //! API is the Python package around it (python/sbmpo/__init__.py).
 
+#include <chrono>
 #include <cstring>
 #include <new>
 #include <optional>
@@ -47,6 +48,21 @@ PlanOutcome plan(const ProblemHandle& h, std::optional<std::uint64_t> seed) {
   out.summary = run.summary;
   out.result = *run.result;
   return out;
+}
+
+//! Bench helper: the wall clock of the C++ planner step alone (configure + plan, no Python), s.
+std::vector<double> time_plan_step(const ProblemHandle& h, int repeats) {
+  std::vector<double> wall;
+  py::gil_scoped_release nogil;
+  for (int i = 0; i < repeats; ++i) {
+    io::LoadedScenario s = h.s;
+    const auto t0 = app::Clock::now();
+    app::Planner planner;
+    const app::PlanRun run = app::plan_scenario(planner, s, t0, nullptr);
+    wall.push_back(std::chrono::duration<double>(app::Clock::now() - t0).count());
+    if (run.kind != app::PlanRun::Kind::Planned) break;
+  }
+  return wall;
 }
 
 std::string csv_text(const app::Planner::ResultType& r) {
@@ -146,6 +162,7 @@ PYBIND11_MODULE(_core, m) {
 
   bind_problem(m);
   bind_closed_loop(m);
+  bind_replanner(m);
 
   py::class_<PlanOutcome>(m, "PlanOutcome", "One plan as the library returns it (wrapped by sbmpo.Result).")
       .def_property_readonly("summary", [](const PlanOutcome& o) { return to_python(io::summary_json(o.summary)); },
@@ -157,6 +174,9 @@ PYBIND11_MODULE(_core, m) {
   m.def("plan", &plan, py::arg("problem"), py::arg("seed") = py::none(),
         "Plan the problem once (the CLI's planner step, GIL released). Raises ScenarioError for a problem that "
         "cannot be planned (start inside an obstacle, ...).");
+  m.def("time_plan_step", &time_plan_step, py::arg("problem"), py::arg("repeats"),
+        "Bench helper: wall clock (s) of each of `repeats` C++ planner steps (configure + plan) on the problem, "
+        "the GIL released, no Python in the loop.");
   m.def("trajectory_csv", [](const py::object& t, const py::object& x, const py::object& u) {
         return csv_text(result_from_arrays(t, x, u));
       }, py::arg("t"), py::arg("x"), py::arg("u"), "The trajectory CSV text of arrays t, x, u (the CLI's writer).");

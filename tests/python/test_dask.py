@@ -23,3 +23,4 @@ def test_local_cluster_equals_local():
     strip = [r["row"].split(",") for r in local.records], [r["row"].split(",") for r in dist.records]
     for a, b in zip(*strip):  # every column but the three latencies (15, 16, 17)
         assert a[:15] + a[18:] == b[:15] + b[18:]
+

@@ -37,17 +37,18 @@ def shards(tmp_path_factory):
 
     def run(*args):
         return subprocess.run([exe, *map(str, args)], capture_output=True, text=True, timeout=120)
-    for name, extra in (("all", []), ("s0", ["--shard", "0/3"]), ("s1", ["--shard", "1/3"]), ("s2", ["--shard", "2/3"]),
-                        ("other", ["--shard", "0/3", "--seed", "9"])):
-        res = run(CL6, "--closed-loop", "--out", root / name, "--quiet", "--seed", "5" if name != "other" else "9",
-                  *extra[:2])
+    # Each CLI campaign also draws its plot (a matplotlib process): as few campaigns as will do.
+    for name, args in (("all", ["--seed", "5"]), ("s0", ["--seed", "5", "--shard", "0/2"]),
+                       ("s1", ["--seed", "5", "--shard", "1/2"]),
+                       ("other", ["--seed", "9", "--shard", "5/6"])):  # another seed, one run
+        res = run(CL6, "--closed-loop", "--out", root / name, "--quiet", *args)
         assert res.returncode in (0, 1), res.stderr
     return root, run
 
 
 def test_merge_equals_unsharded(shards):
     root, run = shards
-    res = run("merge", root / "s0", root / "s1", root / "s2", "--out", root / "merged")
+    res = run("merge", root / "s0", root / "s1", "--out", root / "merged")
     assert res.returncode in (0, 1), res.stderr
     whole = json.loads((root / "all" / "cl6.closed_loop.json").read_text())
     merged = json.loads((root / "merged" / "cl6.closed_loop.json").read_text())
@@ -55,8 +56,9 @@ def test_merge_equals_unsharded(shards):
     for k in whole:
         if k not in NOT_COMPARED:
             assert close(merged[k], whole[k]), k
-    assert merged["replan_latency_s"]["max"] == pytest.approx(whole["replan_latency_s"]["max"], rel=1) and \
-        merged["replan_latency_s"]["median"] is None
+    # Measured latencies: each run's max survives in its row, the median / p99 of all replans do not.
+    assert merged["replan_latency_s"]["max"] > 0 and merged["replan_latency_s"]["median"] is None
+    assert merged["merged_from"] == [str(root / "s0"), str(root / "s1")]
     assert no_latency(root / "merged" / "cl6.runs.csv") == no_latency(root / "all" / "cl6.runs.csv")
     for f in sorted(os.listdir(root / "all" / "cl6")):
         assert (root / "merged" / "cl6" / f).read_bytes() == (root / "all" / "cl6" / f).read_bytes()
@@ -69,19 +71,19 @@ def test_merge_refusals(shards, tmp_path):
     assert not (tmp_path / "a").exists()
     res = run("merge", root / "s0", root / "s0", "--out", tmp_path / "b")
     assert res.returncode == 2 and "give each shard once" in res.stderr
-    res = run("merge", root / "s0", root / "s1", "--out", tmp_path / "c")
-    assert res.returncode == 2 and "2 of the campaign's 6 runs are missing" in res.stderr
-    res = run("merge", root / "s0", root / "s1", "--partial", "--out", tmp_path / "c")
-    assert res.returncode in (0, 1) and json.loads((tmp_path / "c" / "cl6.closed_loop.json").read_text())["runs"] == 4
+    res = run("merge", root / "s0", "--out", tmp_path / "c")
+    assert res.returncode == 2 and "3 of the campaign's 6 runs are missing (run 1 first)" in res.stderr
+    res = run("merge", root / "s0", "--partial", "--out", tmp_path / "c")
+    assert res.returncode in (0, 1) and json.loads((tmp_path / "c" / "cl6.closed_loop.json").read_text())["runs"] == 3
     before = (root / "s0" / "cl6.closed_loop.json").read_bytes()
-    res = run("merge", root / "s0", root / "s1", root / "s2", "--out", root / "s0")
+    res = run("merge", root / "s0", root / "s1", "--out", root / "s0")
     assert res.returncode == 2 and "would overwrite the shard file" in res.stderr, res.stderr
     assert (root / "s0" / "cl6.closed_loop.json").read_bytes() == before
     edited = tmp_path / "edited"
     shutil.copytree(root / "s1", edited)
     with open(edited / "cl6" / "run-001.csv", "a") as f:
         f.write("0\n")
-    res = run("merge", root / "s0", edited, root / "s2", "--out", tmp_path / "d")
+    res = run("merge", root / "s0", edited, "--out", tmp_path / "d")
     assert res.returncode == 2 and "run-001.csv: its FNV-1a digest" in res.stderr
     res = run("merge", tmp_path, "--out", tmp_path / "e")
     assert res.returncode == 2 and "holds no NAME.closed_loop.json" in res.stderr
