@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """The Python module's costs (issue 24 targets), measured on this machine:
 
-  1. binding overhead: sbmpo.plan (Python call, copy of the problem, GIL release, NumPy arrays,
-     the JSON summary as a dict) against the same C++ planner step with no Python in the loop
-     (sbmpo._core.time_plan_step: configure + plan), medians over --repeats plans of each of
+  1. binding overhead: sbmpo.plan (Python call, copy of the problem, GIL release, NumPy arrays;
+     the summary dict is made only when asked for) against the same C++ planner step with no
+     Python in the loop (sbmpo._core.time_plan_step: copy of the problem, configure + plan on a
+     reused planner, as sbmpo.plan's per-thread planner), medians over --repeats plans of each of
      the paper's scenarios (a) and (b); target: ratio <= 1.2;
   2. campaign: `sbmpo.campaign` on a 2-worker dask LocalCluster against
      `sbmpo-plan SCENARIO --closed-loop --jobs 2`, the same scenario and seed, wall clock of each,
@@ -38,8 +39,8 @@ def overhead(name, repeats):
         sbmpo.plan(p)
         py.append(time.perf_counter() - t0)
     a, b = statistics.median(cpp), statistics.median(py)
-    print("%-22s C++ step median %.4f s, sbmpo.plan median %.4f s, ratio %.3f (%d plans each)"
-          % (name, a, b, b / a, repeats))
+    print("%-22s C++ step median %.1f us, sbmpo.plan median %.1f us, ratio %.3f (%d plans each)"
+          % (name, a * 1e6, b * 1e6, b / a, repeats))
 
 
 def campaign(exe, runs):

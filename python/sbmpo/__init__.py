@@ -210,18 +210,42 @@ class Result:
     the last row's zero, as in the CSV), and the CLI's JSON summary (`summary`) with metrics,
     approach_margins and search taken from it."""
 
-    __slots__ = ("summary", "t", "x", "u")
+    __slots__ = ("_outcome", "_summary", "t", "x", "u")
 
     def __init__(self, summary, t, x, u):
-        self.summary, self.t, self.x, self.u = summary, t, x, u
+        """`summary`: the summary dict, or the library's PlanOutcome (the dict is then made when
+        first asked for: a plan's cheap fields need no JSON)."""
+        if isinstance(summary, dict):
+            self._outcome, self._summary = None, summary
+        else:
+            self._outcome, self._summary = summary, None
+        self.t, self.x, self.u = t, x, u
 
-    status = property(lambda self: self.summary["status"], doc="'solved', 'iteration_limit', 'time_limit', ...")
-    solved = property(lambda self: self.summary["solved"], doc="True when the plan reaches the goal region.")
-    cost = property(lambda self: self.summary["cost"], doc="Cost in the objective's unit (s, m or m/s).")
-    iterations = property(lambda self: self.summary["iterations"], doc="Vertices expanded.")
-    nodes = property(lambda self: self.summary["nodes"], doc="Vertices stored.")
-    seed = property(lambda self: self.summary["seed"], doc="The planner seed the plan used.")
-    planning_time_s = property(lambda self: self.summary["planning_time_s"], doc="Wall clock of plan(), s.")
+    @property
+    def summary(self):
+        """The CLI's JSON summary of the plan (sbmpo-plan --summary) as a dict."""
+        if self._summary is None:
+            self._summary = self._outcome.summary
+            self._outcome = None
+        return self._summary
+
+    def _field(self, key):
+        return getattr(self._outcome, key) if self._outcome is not None else self._summary[key]
+
+    def __getstate__(self):
+        return {"summary": self.summary, "t": self.t, "x": self.x, "u": self.u}
+
+    def __setstate__(self, st):
+        self._outcome, self._summary = None, st["summary"]
+        self.t, self.x, self.u = st["t"], st["x"], st["u"]
+
+    status = property(lambda self: self._field("status"), doc="'solved', 'iteration_limit', 'time_limit', ...")
+    solved = property(lambda self: self._field("solved"), doc="True when the plan reaches the goal region.")
+    cost = property(lambda self: self._field("cost"), doc="Cost in the objective's unit (s, m or m/s).")
+    iterations = property(lambda self: self._field("iterations"), doc="Vertices expanded.")
+    nodes = property(lambda self: self._field("nodes"), doc="Vertices stored.")
+    seed = property(lambda self: self._field("seed"), doc="The planner seed the plan used.")
+    planning_time_s = property(lambda self: self._field("planning_time_s"), doc="Wall clock of plan(), s.")
     position = property(lambda self: self.x[:, 0:3], doc="(N, 3) position, m, target frame.")
     velocity = property(lambda self: self.x[:, 3:6], doc="(N, 3) velocity, m/s, target frame.")
     quaternion = property(lambda self: self.x[:, 6:10], doc="(N, 4) attitude body->T, scalar first.")
@@ -268,7 +292,7 @@ def plan(problem, seed=None):
     p = _as_problem(problem)
     out = _core.plan(p._core, seed)
     a = out.arrays
-    return Result(out.summary, a["t"], a["x"], a["u"])
+    return Result(out, a["t"], a["x"], a["u"])
 
 
 class RunResult:

@@ -36,7 +36,9 @@ io::ScenarioError split_message(const std::string& file, const std::string& text
 PlanOutcome plan(const ProblemHandle& h, std::optional<std::uint64_t> seed) {
   io::LoadedScenario s = h.s;
   if (seed) s.problem.planner.seed = *seed;
-  app::Planner planner;
+  // One planner per thread, reconfigured for every plan (as sbmpo-plan batch's workers do): its
+  // reserved memory is reused, and threads planning at once (the GIL released) do not share one.
+  thread_local app::Planner planner;
   app::PlanRun run;
   {
     py::gil_scoped_release nogil;
@@ -50,14 +52,15 @@ PlanOutcome plan(const ProblemHandle& h, std::optional<std::uint64_t> seed) {
   return out;
 }
 
-//! Bench helper: the wall clock of the C++ planner step alone (configure + plan, no Python), s.
+//! Bench helper: the wall clock of the C++ planner step alone (copy of the problem, configure +
+//! plan on a reused planner, no Python), s.
 std::vector<double> time_plan_step(const ProblemHandle& h, int repeats) {
   std::vector<double> wall;
   py::gil_scoped_release nogil;
+  app::Planner planner;  // reused, as a C++ caller keeps its facade
   for (int i = 0; i < repeats; ++i) {
-    io::LoadedScenario s = h.s;
     const auto t0 = app::Clock::now();
-    app::Planner planner;
+    io::LoadedScenario s = h.s;
     const app::PlanRun run = app::plan_scenario(planner, s, t0, nullptr);
     wall.push_back(std::chrono::duration<double>(app::Clock::now() - t0).count());
     if (run.kind != app::PlanRun::Kind::Planned) break;
@@ -167,6 +170,14 @@ PYBIND11_MODULE(_core, m) {
   py::class_<PlanOutcome>(m, "PlanOutcome", "One plan as the library returns it (wrapped by sbmpo.Result).")
       .def_property_readonly("summary", [](const PlanOutcome& o) { return to_python(io::summary_json(o.summary)); },
                              "The CLI's JSON summary of the plan (--summary) as a dict.")
+      .def_property_readonly("status", [](const PlanOutcome& o) { return o.summary.status; }, "'solved', ...")
+      .def_property_readonly("solved", [](const PlanOutcome& o) { return o.summary.solved; }, "Reached the goal.")
+      .def_property_readonly("cost", [](const PlanOutcome& o) { return o.summary.cost; }, "The plan's cost.")
+      .def_property_readonly("iterations", [](const PlanOutcome& o) { return o.summary.iterations; }, "Expansions.")
+      .def_property_readonly("nodes", [](const PlanOutcome& o) { return o.summary.nodes; }, "Stored vertices.")
+      .def_property_readonly("seed", [](const PlanOutcome& o) { return o.summary.seed; }, "The planner seed.")
+      .def_property_readonly("planning_time_s", [](const PlanOutcome& o) { return o.summary.planning_time_s; },
+                             "Wall clock of plan(), s.")
       .def_property_readonly("arrays", [](const PlanOutcome& o) { return trajectory_arrays(o.result); },
                              "t (N,), x (N, 13), u (N, 6) as NumPy arrays.")
       .def_property_readonly("csv_text", [](const PlanOutcome& o) { return csv_text(o.result); },
@@ -175,8 +186,8 @@ PYBIND11_MODULE(_core, m) {
         "Plan the problem once (the CLI's planner step, GIL released). Raises ScenarioError for a problem that "
         "cannot be planned (start inside an obstacle, ...).");
   m.def("time_plan_step", &time_plan_step, py::arg("problem"), py::arg("repeats"),
-        "Bench helper: wall clock (s) of each of `repeats` C++ planner steps (configure + plan) on the problem, "
-        "the GIL released, no Python in the loop.");
+        "Bench helper: wall clock (s) of each of `repeats` C++ planner steps (problem copy, configure + plan "
+        "on a reused planner) on the problem, the GIL released, no Python in the loop.");
   m.def("trajectory_csv", [](const py::object& t, const py::object& x, const py::object& u) {
         return csv_text(result_from_arrays(t, x, u));
       }, py::arg("t"), py::arg("x"), py::arg("u"), "The trajectory CSV text of arrays t, x, u (the CLI's writer).");

@@ -31,6 +31,8 @@ def test_plan_paper_b_shapes_and_dtypes():
     assert r.metrics["final_error"]["position_m"] <= p.goal_tolerance_position_m
     assert r.search["first_solution_time_s"] >= 0 and r.timings["planning_time_s"] > 0
     assert r.approach_margins is None
+    q = pickle.loads(pickle.dumps(r))  # Results travel (Dask): the summary and the arrays
+    assert q.summary == r.summary and np.array_equal(q.x, r.x) and q.status == r.status and q.cost == r.cost
 
 
 def test_csv_equals_cli_to_the_last_bit(cli, tmp_path):
