@@ -73,10 +73,15 @@ sc::Dispersions to_library(const io::ClosedLoopSettings::Dispersions& d) {
   return o;
 }
 
-//! The replanning planners' problem: the scenario's settings, the replan budget as their budget.
+//! The replanning planners' problem: the scenario's settings, the replan budget as their budget:
+//! work (expansions, no clock: deterministic) or, with replan_budget_expansions 0, the wall clock;
+//! (1 - thrust_reserve) of the thrust box, the rest being the tracking law's authority.
 sc::Problem replan_problem_of(const sc::Problem& problem, const io::ClosedLoopSettings& cl) {
   sc::Problem p = problem;
-  p.planner.time_budget_s = cl.replan_budget_s;
+  const bool work_budget = cl.replan_budget_expansions > 0;
+  p.planner.time_budget_s = work_budget ? 0.0 : cl.replan_budget_s;
+  if (work_budget) p.planner.max_iterations = cl.replan_budget_expansions;
+  p.spacecraft.max_thrust_N *= 1.0 - cl.thrust_reserve;
   p.planner.improve_iterations = cl.replan_improve_iterations;
   p.goal.tolerance.position_m *= cl.replan_goal_scale;
   p.goal.tolerance.velocity_mps *= cl.replan_goal_scale;
@@ -171,6 +176,9 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   if (const std::string err = check_plotter(base + ".closed_loop.png", true); !err.empty())
     return out_dir.fail_with("sbmpo-plan: " + err);
 
+  // A work-budget campaign (the default) is a function of its seeds: the nominal plan too is made
+  // without the clock (bounded by planner.max_iterations).
+  if (cl.replan_budget_expansions > 0) s.problem.planner.time_budget_s = 0.0;
   // The nominal plan, from the undispersed start.
   const sc::Problem problem = s.problem;  // before plan_scenario charges the load time
   Planner nominal_planner;
@@ -192,13 +200,23 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   Environment truth_env;
   if (const sc::ProblemError e = build_environment(truth_problem, truth_env))
     return out_dir.fail_with(io::ScenarioError::format(s.file, e.field, e.message));
+  // The checker guidance certifies with: the problem's, keeping certify_clearance_fraction of
+  // its clearance from the obstacles (the rest absorbs the tracking errors).
+  sc::Problem certify_problem = problem;
+  certify_problem.planner.clearance_m *= cl.certify_clearance_fraction;
+  Environment certify_env;
+  if (const sc::ProblemError e = build_environment(certify_problem, certify_env))
+    return out_dir.fail_with(io::ScenarioError::format(s.file, e.field, e.message));
   const sc::Problem replan_problem = replan_problem_of(problem, cl);
+  const bool work_budget = cl.replan_budget_expansions > 0;
   sc::ClosedLoopOptions opt;
   opt.dispersions = to_library(cl.dispersions);
   opt.replan = !a.open_loop;
   opt.replan_every_s = cl.replan_every_s;
-  opt.replan_budget_s = cl.replan_budget_s;
-  opt.initial_budget_s = problem.planner.time_budget_s;  // the plan before the flight: the scenario's budget
+  opt.replan_budget_s = work_budget ? 0.0 : cl.replan_budget_s;
+  opt.initial_budget_s = work_budget ? 0.0 : problem.planner.time_budget_s;  // the plan before the flight
+  opt.control_rate_hz = cl.control_rate_hz;
+  opt.supervisor.abort_horizon_s = cl.abort_horizon_s;
 
   // Temporaries, created while one thread runs: the runs folder and runs.csv.
   if (std::string err = folder.create(); !err.empty()) return out_dir.fail_with("sbmpo-plan: " + err);
@@ -242,7 +260,8 @@ int run_closed_loop(const ClosedLoopArgs& a) {
         const int k = mine[slot];
         sc::RunOutcome r = sc::simulate_run(rp, nominal, problem.start, problem.spacecraft, problem.goal,
                                             problem.planner.model, dynamics, truth_env, opt,
-                                            sc::run_seed(cl.seed, static_cast<std::uint64_t>(k)), k);
+                                            sc::run_seed(cl.seed, static_cast<std::uint64_t>(k)), k, &certify_env,
+                                            &truth_env);
         Kept& out = kept[slot];
         if (slot < kPlotPaths) {
           const std::size_t stride = std::max<std::size_t>(1, r.states.size() / 400);
@@ -262,6 +281,8 @@ int run_closed_loop(const ClosedLoopArgs& a) {
         std::vector<double>().swap(r.times_s);
         std::vector<sc::Control>().swap(r.applied);
         std::vector<sc::Control>().swap(r.commanded);
+        std::vector<sc::State>().swap(r.estimates);
+        std::vector<sc::FlightMode>().swap(r.modes);
         rows.put(slot, RunRow{io::runs_csv_row(r, io::fnv1a64(text)), r.success});
         out.outcome = std::move(r);
       }
@@ -324,7 +345,13 @@ int run_closed_loop(const ClosedLoopArgs& a) {
     io::Json p = io::Json::array();
     for (const Eigen::Vector3d& v : kept[i].positions) p.push_back({v[0], v[1], v[2]});
     const sc::RunOutcome& r = outcomes[i];
+    io::Json fb = io::Json::array();  // where fallbacks were entered, for the plot
+    for (const sc::FallbackEvent& e : r.fallback_events)
+      fb.push_back({{"t_s", e.time_s},
+                    {"mode", sc::to_string(e.mode)},
+                    {"position", {e.position_m[0], e.position_m[1], e.position_m[2]}}});
     runs_j.push_back({{"run", r.index},
+                      {"fallbacks", fb},
                       {"success", r.success},
                       {"delta_v_mps", r.delta_v_mps},
                       {"final_position_m", r.final_errors.position_m},
@@ -361,7 +388,10 @@ int run_closed_loop(const ClosedLoopArgs& a) {
      << " %), " << sum.collisions << " collided, " << sum.rule_violations << " broke a rule; delta-v median "
      << num(sum.delta_v_mps.p50) << " m/s, p95 " << num(sum.delta_v_mps.p95) << " m/s (nominal "
      << num(info.nominal_delta_v_mps) << "); in-flight replan latency median " << ms(sum.replan_latency_s.p50)
-     << ", p99 " << ms(sum.replan_latency_s.p99) << ", max " << ms(sum.replan_latency_s.max) << "; " << num(wall_s)
+     << ", p99 " << ms(sum.replan_latency_s.p99) << ", max " << ms(sum.replan_latency_s.max) << "; fallbacks "
+     << sum.fallbacks[static_cast<int>(sc::FlightMode::Coast)] << " coast, "
+     << sum.fallbacks[static_cast<int>(sc::FlightMode::Avoid)] << " avoid, "
+     << sum.fallbacks[static_cast<int>(sc::FlightMode::Hold)] << " hold in " << sum.runs_with_fallback << " run(s); " << num(wall_s)
      << " s on " << n_threads << " thread(s); outputs in " << io::terminal_safe(a.out_dir);
   std::cout << os.str() << std::endl;
   return sum.successes == sum.runs ? kExitSolved : kExitNoSolution;

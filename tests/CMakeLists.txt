@@ -28,13 +28,14 @@ file(GLOB SBMPO_SC_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/spacecraf
 file(GLOB SBMPO_CONSTRAINT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/constraints/*.cpp)
 file(GLOB SBMPO_SIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)  # the truth models (sim/)
 file(GLOB SBMPO_BOUNDS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bounds/*.cpp)  # library limits
+file(GLOB SBMPO_FLIGHT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/flight/*.cpp)  # guidance (flight/)
 # The sanitizer build (CI) leaves out the pure-arithmetic suites (closed forms, heuristic
 # bounds), which the Release build runs: memory errors live in the planner, the checkers, the
 # connector and the buffers, and the sanitizer build must stay short.
 set(SBMPO_NOT_SANITIZED test_cw_closed_form test_heuristic_backward test_heuristic_consistency
     test_sc_heuristics_1d test_sc_heuristics_3d test_sc_goal_costs)
 foreach(t ${SBMPO_CORE_TESTS} ${SBMPO_SC_TESTS} ${SBMPO_CONSTRAINT_TESTS} ${SBMPO_SIM_TESTS}
-        ${SBMPO_BOUNDS_TESTS})
+        ${SBMPO_BOUNDS_TESTS} ${SBMPO_FLIGHT_TESTS})
   get_filename_component(_name ${t} NAME_WE)
   if(SBMPO_SANITIZE AND _name IN_LIST SBMPO_NOT_SANITIZED)
     continue()
@@ -71,6 +72,9 @@ endif()
 
 if(SBMPO_BUILD_CLI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)
+endif()
+if(SBMPO_BUILD_CLI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/flight/cli/CMakeLists.txt)
+  add_subdirectory(flight/cli)
 endif()
 
 # The independent trajectory verifier (scripts/verify, Python, stdlib unittest + numpy/PyYAML).
