@@ -13,10 +13,11 @@
 //! What the rows cannot give back, and what the merged JSON says instead:
 //!  - the rows hold numbers to 10 significant digits (csv_num), so the spreads (delta-v, final
 //!    errors, durations) agree with an unsharded run's to about 1e-10 relative, not to the bit;
-//!  - a row holds only its run's replan latency median and max: the merged `replan_latency_s`
-//!    has the exact max and null median / p99;
-//!  - replans_warm_incumbent, initial_plans_unsolved and aborted are not in the rows: they are the
-//!    sums of the shards' JSON counts (exact);
+//!  - the rows do not list each replan or guidance cycle: the merged `replan_latency_s`,
+//!    `replan_expansions`, `replan_cycle_cpu_s`, `cycle_cpu_s` have the exact max (the shards'
+//!    largest) and null median / p99;
+//!  - replans_warm_incumbent, initial_plans_unsolved, aborted, fallbacks_unverified and
+//!    uncertified_cycles are not in the rows: they are the sums of the shards' JSON counts (exact);
 //!  - nominal_plan_latency_s is the first shard's, wall_time_s and jobs the shards' sums.
 //! The JSON records the merge: `merged_from` (the shards' folders) and `merge_notes`.
 
@@ -155,42 +156,71 @@ double number(const std::string& v, double if_empty, const std::string& where) {
   return d;
 }
 
-//! A run of the runs.csv row `row` (the columns of io::kRunsHeader), as summarize() reads it.
-sc::RunOutcome outcome_of(const std::vector<std::string>& f, const std::string& where) {
+//! The columns of io::kRunsHeader by name.
+struct Columns {
+  std::map<std::string, std::size_t> at;
+  Columns() {
+    std::string h = io::kRunsHeader;
+    h.pop_back();  // '\n'
+    std::size_t i = 0;
+    for (std::size_t from = 0;; ++i) {
+      const std::size_t c = h.find(',', from);
+      at[h.substr(from, c == std::string::npos ? std::string::npos : c - from)] = i;
+      if (c == std::string::npos) break;
+      from = c + 1;
+    }
+  }
+  std::size_t count() const { return at.size(); }
+  const std::string& of(const std::vector<std::string>& f, const char* name) const { return f[at.at(name)]; }
+};
+
+//! A run of the runs.csv row `f` (split), as summarize() reads it: what the row holds. The rest
+//! (replans_warm, aborted, ...) comes from the shards' JSON (see the file comment).
+sc::RunOutcome outcome_of(const std::vector<std::string>& f, const Columns& c, const std::string& where) {
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  if (f.size() != 27) refuse(where + ": " + std::to_string(f.size()) + " columns, expected 27");
-  const auto flag = [&](const std::string& v) {
-    if (v != "0" && v != "1") refuse(where + ": '" + v + "' is not 0 or 1");
+  if (f.size() != c.count())
+    refuse(where + ": " + std::to_string(f.size()) + " columns, expected " + std::to_string(c.count()));
+  const auto flag = [&](const char* name) {
+    const std::string& v = c.of(f, name);
+    if (v != "0" && v != "1") refuse(where + ": " + name + ": '" + v + "' is not 0 or 1");
     return v == "1";
   };
-  const auto integer = [&](const std::string& v) {
+  const auto integer = [&](const char* name) {
+    const std::string& v = c.of(f, name);
     errno = 0;
     const unsigned long long x = std::strtoull(v.c_str(), nullptr, 10);
     if (v.empty() || v.size() > 20 || v.find_first_not_of("0123456789") != std::string::npos || errno == ERANGE)
-      refuse(where + ": '" + v + "' is not a non-negative 64-bit integer");
+      refuse(where + ": " + name + ": '" + v + "' is not a non-negative 64-bit integer");
     return x;
   };
+  const auto num = [&](const char* name, double if_empty) { return number(c.of(f, name), if_empty, where + ": " + name); };
   sc::RunOutcome r;
-  r.index = static_cast<int>(integer(f[0]));
-  r.seed = integer(f[1]);
-  r.success = flag(f[2]);
-  r.in_goal = flag(f[3]);
-  r.collision_free = flag(f[4]);
-  r.obstacle_contact = flag(f[5]);
-  r.rule_violation = flag(f[6]);
-  r.duration_s = number(f[7], 0.0, where);
-  r.delta_v_mps = number(f[8], 0.0, where);
-  r.final_errors.position_m = number(f[9], 0.0, where);
-  r.final_errors.velocity_mps = number(f[10], 0.0, where);
-  r.final_errors.attitude_rad = number(f[11], 0.0, where) / kDeg;
-  r.final_errors.angular_velocity_radps = number(f[12], 0.0, where) / kDeg;
-  r.replans = static_cast<int>(integer(f[13]));
-  r.replans_unsolved = static_cast<int>(integer(f[14]));
-  if (f[16] != "n/a") r.replan_latency_s.push_back(number(f[16], 0.0, where));  // the max only
-  r.initial_plan_attempted = f[17] != "n/a";
-  if (r.initial_plan_attempted) r.initial_plan_latency_s = number(f[17], 0.0, where);
-  r.min_clearance_m = number(f[18], kInf, where);
+  r.index = static_cast<int>(integer("run"));
+  r.seed = integer("seed");
+  r.success = flag("success");
+  r.in_goal = flag("in_goal");
+  r.collision_free = flag("collision_free");
+  r.obstacle_contact = flag("obstacle_contact");
+  r.rule_violation = flag("rule_violation");
+  r.duration_s = num("duration_s", 0.0);
+  r.delta_v_mps = num("delta_v_mps", 0.0);
+  r.final_errors.position_m = num("final_position_error_m", 0.0);
+  r.final_errors.velocity_mps = num("final_velocity_error_mps", 0.0);
+  r.final_errors.attitude_rad = num("final_attitude_error_deg", 0.0) / kDeg;
+  r.final_errors.angular_velocity_radps = num("final_angular_velocity_error_deg_s", 0.0) / kDeg;
+  r.replans = static_cast<int>(integer("replans"));
+  r.replans_unsolved = static_cast<int>(integer("replans_unsolved"));
+  r.initial_plan_attempted = c.of(f, "initial_plan_latency_s") != "n/a";
+  if (r.initial_plan_attempted) r.initial_plan_latency_s = num("initial_plan_latency_s", 0.0);
+  r.min_clearance_m = num("min_clearance_m", kInf);
+  r.fallbacks[static_cast<int>(sc::FlightMode::Coast)] = static_cast<int>(integer("fallbacks_coast"));
+  r.fallbacks[static_cast<int>(sc::FlightMode::Avoid)] = static_cast<int>(integer("fallbacks_avoid"));
+  r.fallbacks[static_cast<int>(sc::FlightMode::Hold)] = static_cast<int>(integer("fallbacks_hold"));
+  r.fallback_time_s = num("fallback_time_s", 0.0);
+  r.fallback_min_clearance_m = num("fallback_min_clearance_m", kInf);
+  r.certification_failures = static_cast<int>(integer("certification_failures"));
+  r.replans_uncertified = static_cast<int>(integer("replans_uncertified"));
   return r;
 }
 
@@ -229,6 +259,7 @@ int merge(const MergeArgs& a) {
   };
 
   // Every run once, its run file's digest the one its row records.
+  const Columns columns;
   std::map<int, std::pair<const Shard*, std::string>> by_index;  // run -> (shard, row)
   io::OutputPlan plan;
   for (const Shard& s : shards) {
@@ -237,7 +268,7 @@ int merge(const MergeArgs& a) {
     for (const std::string& row : s.rows) {
       const std::vector<std::string> f = split(row);
       const std::string where = s.runs_path + ": row '" + f[0] + "'";
-      const int k = outcome_of(f, where).index;
+      const int k = outcome_of(f, columns, where).index;
       if (k >= campaign_runs) refuse(where + ": run " + std::to_string(k) + " is beyond the campaign's runs");
       if (by_index.count(k))
         refuse("run " + std::to_string(k) + " is in both '" + by_index[k].first->dir + "' and '" + s.dir +
@@ -286,16 +317,14 @@ int merge(const MergeArgs& a) {
 
   std::vector<sc::RunOutcome> outcomes;
   std::string runs_text = io::kRunsHeader;
-  double latency_max = -1.0;
   for (const auto& [k, src] : by_index) {
     const std::vector<std::string> f = split(src.second);
-    const std::string where = src.first->runs_path + ": run " + std::to_string(k);
-    outcomes.push_back(outcome_of(f, where));
-    if (!outcomes.back().replan_latency_s.empty()) latency_max = std::max(latency_max, outcomes.back().replan_latency_s[0]);
+    outcomes.push_back(outcome_of(f, columns, src.first->runs_path + ": run " + std::to_string(k)));
     const std::string run_path = src.first->dir + "/" + stem + "/" + run_name(k);
     const std::string text = read_file(run_path);
-    if (io::hex64(io::fnv1a64(text)) != f[26])
-      refuse(run_path + ": its FNV-1a digest is not the one its runs.csv row records (" + f[26] +
+    const std::string& digest = columns.of(f, "run_file_fnv1a64");
+    if (io::hex64(io::fnv1a64(text)) != digest)
+      refuse(run_path + ": its FNV-1a digest is not the one its runs.csv row records (" + digest +
              "): the folder mixes two campaigns, or a file was edited");
     if (std::string e = folder.write(run_name(k), text); !e.empty()) refuse(e);
     runs_text += src.second;
@@ -313,14 +342,10 @@ int merge(const MergeArgs& a) {
   info.planner_seed = need(first, "planner_seed").get<std::uint64_t>();
   info.nominal_delta_v_mps = need(first, "nominal_delta_v_mps").get<double>();
   info.nominal_plan_latency_s = need(first, "nominal_plan_latency_s").get<double>();
-  int warm = 0, init_unsolved = 0, aborted = 0;
   info.jobs = 0;
   for (const Shard& s : shards) {
     info.wall_time_s += need(s, "wall_time_s").get<double>();
     info.jobs += need(s, "jobs").get<int>();
-    warm += need(s, "replans_warm_incumbent").get<int>();
-    aborted += need(s, "aborted").get<int>();
-    if (s.json.contains("initial_plans_unsolved")) init_unsolved += s.json.at("initial_plans_unsolved").get<int>();
   }
   info.runs_csv_digest = io::fnv1a64(runs_text);
   const bool open_loop = info.mode == "open_loop";
@@ -329,18 +354,33 @@ int merge(const MergeArgs& a) {
   for (const char* k : {"replan_every_s", "replan_budget_s", "replan_goal_scale", "replan_improve_iterations",
                         "dispersions", "goal_tolerance"})
     j[k] = need(first, k);
-  j["replans_warm_incumbent"] = warm;
-  j["aborted"] = aborted;
-  if (!open_loop) j["initial_plans_unsolved"] = init_unsolved;
-  if (sum.replans_total > 0) j["replan_latency_s"] = io::Json{{"median", nullptr}, {"p99", nullptr}, {"max", latency_max}};
+  // Counts the rows do not hold: the sums of the shards'.
+  for (const char* k : {"replans_warm_incumbent", "aborted", "initial_plans_unsolved", "fallbacks_unverified",
+                        "uncertified_cycles"}) {
+    if (!j.contains(k)) continue;
+    long long total = 0;
+    for (const Shard& s : shards) total += need(s, k).get<long long>();
+    j[k] = total;
+  }
+  // Spreads of per-replan / per-cycle figures the rows do not list: the max of the shards' maxima
+  // (exact), the median and p99 unknown (null).
+  for (const char* k : {"replan_latency_s", "replan_expansions", "replan_cycle_cpu_s", "cycle_cpu_s"}) {
+    if (!j.contains(k) || j[k].is_null()) continue;
+    double mx = -std::numeric_limits<double>::infinity();
+    for (const Shard& s : shards)
+      if (s.json.contains(k) && s.json.at(k).is_object() && s.json.at(k).contains("max"))
+        mx = std::max(mx, s.json.at(k).at("max").get<double>());
+    j[k] = io::Json{{"median", nullptr}, {"p99", nullptr}, {"max", mx}};
+  }
   io::Json from = io::Json::array();
   for (const Shard& s : shards) from.push_back(io::valid_utf8(s.dir));
   j["merged_from"] = from;
   j["merge_notes"] =
-      "statistics recomputed from the shards' runs.csv rows (10 significant digits); replan_latency_s: the rows hold "
-      "each run's median and max only, so the median and p99 of all replans are unknown (null); "
-      "replans_warm_incumbent, aborted, initial_plans_unsolved: sums of the shards'; wall_time_s, jobs: sums of the "
-      "shards'; nominal_plan_latency_s: the first shard's";
+      "statistics recomputed from the shards' runs.csv rows (10 significant digits); replan_latency_s, "
+      "replan_expansions, replan_cycle_cpu_s, cycle_cpu_s: the rows do not list each replan or cycle, so only the max "
+      "(the shards' largest) is known, the median and p99 are null; replans_warm_incumbent, aborted, "
+      "initial_plans_unsolved, fallbacks_unverified, uncertified_cycles: sums of the shards'; wall_time_s, jobs: sums "
+      "of the shards'; nominal_plan_latency_s: the first shard's";
 
   std::string err = plan.stage(i_json, io::json_text(j));
   if (err.empty()) err = plan.stage(i_runs, runs_text);

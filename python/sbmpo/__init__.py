@@ -330,8 +330,10 @@ class RunResult:
 
 
 def _nominal(p, seed, nominal):
-    if nominal is None:
-        nominal = plan(p, seed)
+    if nominal is None:  # as sbmpo-plan --closed-loop makes it (a work budget: no wall clock)
+        out = _core.plan(_core.nominal_problem(p._core, seed), None)
+        a = out.arrays
+        nominal = Result(out, a["t"], a["x"], a["u"])
     if not nominal.solved:
         raise RuntimeError("%s: no nominal plan within the limits (%s): the closed loop needs a plan to fly"
                            % (p.file, nominal.status))

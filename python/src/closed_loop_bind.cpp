@@ -3,11 +3,14 @@
 //! nominal plan (spacecraft/closed_loop.hpp's simulate_run, set up as src/campaign.cpp sets it
 //! up, GIL released), and summarize() reduces the runs' records into the campaign JSON
 //! (spacecraft::summarize + io::campaign_json: the CLI's statistics, computed by the same code).
-//! A run's record is a plain dict (picklable, so Dask can carry it): every RunOutcome field the
-//! summary reads, and `row`, the run's NAME.runs.csv line.
+//! A run's record is a plain dict (picklable, so Dask can carry it): the run's main figures, `row`
+//! (its NAME.runs.csv line) and `outcome`, the whole RunOutcome but its trajectory as bytes (one
+//! field list, `fields`, for both directions), which summarize() reads back.
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <type_traits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,7 +50,10 @@ sc::Dispersions library_dispersions(const io::ClosedLoopSettings::Dispersions& d
 
 sc::Problem replanning_problem(const sc::Problem& problem, const io::ClosedLoopSettings& cl) {
   sc::Problem p = problem;
-  p.planner.time_budget_s = cl.replan_budget_s;
+  const bool work_budget = cl.replan_budget_expansions > 0;  // expansions, no clock: deterministic
+  p.planner.time_budget_s = work_budget ? 0.0 : cl.replan_budget_s;
+  if (work_budget) p.planner.max_iterations = cl.replan_budget_expansions;
+  p.spacecraft.max_thrust_N *= 1.0 - cl.thrust_reserve;  // the rest: the tracking law's authority
   p.planner.improve_iterations = cl.replan_improve_iterations;
   for (double* t : {&p.goal.tolerance.position_m, &p.goal.tolerance.velocity_mps, &p.goal.tolerance.attitude_rad,
                     &p.goal.tolerance.angular_velocity_radps})
@@ -77,32 +83,90 @@ py::array_t<double> rows_of(const std::vector<Eigen::Matrix<double, 6, 1>>& v) {
   return a;
 }
 
-py::dict record_of(const sc::RunOutcome& r, const std::string& row, bool keep_trajectory) {
+//! Bytes out (Put) and back in (Get): a run's outcome travels between processes as bytes.
+struct Put {
+  std::string bytes;
+  template <class T>
+  void raw(const T& v) {
+    bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+};
+struct Get {
+  const std::string& bytes;
+  std::size_t at = 0;
+  template <class T>
+  void raw(T& v) {
+    if (at + sizeof v > bytes.size()) throw py::value_error("run record: the outcome bytes are cut short");
+    std::memcpy(&v, bytes.data() + at, sizeof v);
+    at += sizeof v;
+  }
+};
+template <class A, class T>
+void field(A& a, T& v) {
+  if constexpr (std::is_arithmetic_v<T> || std::is_enum_v<T>) a.raw(v);
+  else if constexpr (std::is_same_v<T, std::vector<double>>) {
+    std::uint64_t n = v.size();
+    a.raw(n);
+    if constexpr (std::is_same_v<A, Get>) {
+      if (n > a.bytes.size() / sizeof(double)) throw py::value_error("run record: bad vector length");
+      v.resize(n);
+    }
+    for (double& x : v) a.raw(x);
+  } else {  // Eigen fixed-size vectors
+    for (Eigen::Index i = 0; i < v.size(); ++i) a.raw(v[i]);
+  }
+}
+
+//! Every RunOutcome field but the trajectory, ONCE, for both directions: what summarize() and
+//! runs_csv_row() read, so a campaign reduced from records is the CLI's (tested against it).
+template <class A>
+void fields(A& a, sc::RunOutcome& r) {
+  field(a, r.index), field(a, r.seed), field(a, r.success), field(a, r.in_goal), field(a, r.collision_free);
+  field(a, r.obstacle_contact), field(a, r.rule_violation), field(a, r.aborted), field(a, r.first_violation_time_s);
+  field(a, r.duration_s), field(a, r.delta_v_mps), field(a, r.final_errors.position_m);
+  field(a, r.final_errors.velocity_mps), field(a, r.final_errors.attitude_rad);
+  field(a, r.final_errors.angular_velocity_radps), field(a, r.min_clearance_m), field(a, r.replans);
+  field(a, r.replans_unsolved), field(a, r.replans_warm), field(a, r.replan_latency_s), field(a, r.replan_expansions);
+  field(a, r.replan_cycle_cpu_s), field(a, r.cycle_cpu_s), field(a, r.cold_latency_s), field(a, r.cold_unsolved);
+  field(a, r.initial_plan_solved), field(a, r.initial_plan_attempted), field(a, r.initial_plan_latency_s);
+  field(a, r.replans_uncertified), field(a, r.certification_failures), field(a, r.uncertified_cycles);
+  for (int& f : r.fallbacks) field(a, f);
+  field(a, r.fallbacks_unverified), field(a, r.fallback_time_s), field(a, r.fallback_min_clearance_m);
+  std::uint64_t n = r.fallback_events.size();
+  field(a, n);
+  if constexpr (std::is_same_v<A, Get>) {
+    if (n > a.bytes.size()) throw py::value_error("run record: bad event count");
+    r.fallback_events.resize(n);
+  }
+  for (sc::FallbackEvent& e : r.fallback_events) {
+    field(a, e.time_s), field(a, e.mode), field(a, e.position_m), field(a, e.predicted_clearance_m);
+    field(a, e.verified), field(a, e.clear_for_s), field(a, e.violation_ahead_s);
+  }
+  field(a, r.cycles), field(a, r.saturated_cycles), field(a, r.draws.start), field(a, r.draws.thrust_scale);
+  field(a, r.draws.thrust_misalignment), field(a, r.draws.torque_scale);
+}
+
+py::dict record_of(sc::RunOutcome& r, const std::string& row, bool keep_trajectory) {
   py::dict d;
   d["index"] = r.index;
   d["seed"] = r.seed;
   d["success"] = r.success;
   d["in_goal"] = r.in_goal;
   d["collision_free"] = r.collision_free;
-  d["obstacle_contact"] = r.obstacle_contact;
   d["rule_violation"] = r.rule_violation;
   d["aborted"] = r.aborted;
-  d["first_violation_time_s"] = r.first_violation_time_s;
   d["duration_s"] = r.duration_s;
   d["delta_v_mps"] = r.delta_v_mps;
   d["final_position_error_m"] = r.final_errors.position_m;
   d["final_velocity_error_mps"] = r.final_errors.velocity_mps;
   d["final_attitude_error_rad"] = r.final_errors.attitude_rad;
   d["final_angular_velocity_error_radps"] = r.final_errors.angular_velocity_radps;
-  d["min_clearance_m"] = r.min_clearance_m;
   d["replans"] = r.replans;
-  d["replans_unsolved"] = r.replans_unsolved;
-  d["replans_warm"] = r.replans_warm;
-  d["replan_latency_s"] = r.replan_latency_s;
-  d["initial_plan_solved"] = r.initial_plan_solved;
-  d["initial_plan_attempted"] = r.initial_plan_attempted;
-  d["initial_plan_latency_s"] = r.initial_plan_latency_s;
+  d["fallbacks"] = r.fallbacks_total();
   d["row"] = row;
+  Put put;
+  fields(put, r);
+  d["outcome"] = py::bytes(put.bytes);
   if (keep_trajectory) {
     app::Planner::ResultType tr;
     tr.states = r.states;
@@ -117,34 +181,12 @@ py::dict record_of(const sc::RunOutcome& r, const std::string& row, bool keep_tr
 }
 
 sc::RunOutcome outcome_of(const py::dict& d) {
+  if (!d.contains("outcome")) throw py::key_error("run record: missing 'outcome'");
+  const std::string bytes = d["outcome"].cast<std::string>();
   sc::RunOutcome r;
-  const auto get = [&](const char* k) {
-    if (!d.contains(k)) throw py::key_error(std::string("run record: missing '") + k + "'");
-    return d[k];
-  };
-  r.index = get("index").cast<int>();
-  r.seed = get("seed").cast<std::uint64_t>();
-  r.success = get("success").cast<bool>();
-  r.in_goal = get("in_goal").cast<bool>();
-  r.collision_free = get("collision_free").cast<bool>();
-  r.obstacle_contact = get("obstacle_contact").cast<bool>();
-  r.rule_violation = get("rule_violation").cast<bool>();
-  r.aborted = get("aborted").cast<bool>();
-  r.first_violation_time_s = get("first_violation_time_s").cast<double>();
-  r.duration_s = get("duration_s").cast<double>();
-  r.delta_v_mps = get("delta_v_mps").cast<double>();
-  r.final_errors.position_m = get("final_position_error_m").cast<double>();
-  r.final_errors.velocity_mps = get("final_velocity_error_mps").cast<double>();
-  r.final_errors.attitude_rad = get("final_attitude_error_rad").cast<double>();
-  r.final_errors.angular_velocity_radps = get("final_angular_velocity_error_radps").cast<double>();
-  r.min_clearance_m = get("min_clearance_m").cast<double>();
-  r.replans = get("replans").cast<int>();
-  r.replans_unsolved = get("replans_unsolved").cast<int>();
-  r.replans_warm = get("replans_warm").cast<int>();
-  r.replan_latency_s = get("replan_latency_s").cast<std::vector<double>>();
-  r.initial_plan_solved = get("initial_plan_solved").cast<bool>();
-  r.initial_plan_attempted = get("initial_plan_attempted").cast<bool>();
-  r.initial_plan_latency_s = get("initial_plan_latency_s").cast<double>();
+  Get get{bytes};
+  fields(get, r);
+  if (get.at != bytes.size()) throw py::value_error("run record: the outcome bytes are not this version's");
   return r;
 }
 
@@ -166,6 +208,13 @@ py::list fly_runs(const ProblemHandle& h, const py::object& t, const py::object&
   Environment truth_env, env;
   if (const sc::ProblemError e = app::build_environment(truth_problem, truth_env))
     throw io::ScenarioError(s.file, e.field, e.message);
+  // The checker guidance certifies with: the problem's, keeping certify_clearance_fraction of
+  // its clearance from the obstacles (the rest absorbs the tracking errors).
+  sc::Problem certify_problem = problem;
+  certify_problem.planner.clearance_m *= cl.certify_clearance_fraction;
+  Environment certify_env;
+  if (const sc::ProblemError e = app::build_environment(certify_problem, certify_env))
+    throw io::ScenarioError(s.file, e.field, e.message);
   const sc::Problem replan_problem = replanning_problem(problem, cl);
   if (const sc::ProblemError e = app::build_environment(replan_problem, env))
     throw io::ScenarioError(s.file, e.field, e.message);
@@ -176,8 +225,11 @@ py::list fly_runs(const ProblemHandle& h, const py::object& t, const py::object&
   opt.dispersions = library_dispersions(cl.dispersions);
   opt.replan = !open_loop;
   opt.replan_every_s = cl.replan_every_s;
-  opt.replan_budget_s = cl.replan_budget_s;
-  opt.initial_budget_s = problem.planner.time_budget_s;
+  const bool work_budget = cl.replan_budget_expansions > 0;
+  opt.replan_budget_s = work_budget ? 0.0 : cl.replan_budget_s;
+  opt.initial_budget_s = work_budget ? 0.0 : problem.planner.time_budget_s;
+  opt.control_rate_hz = cl.control_rate_hz;
+  opt.supervisor.abort_horizon_s = cl.abort_horizon_s;
   std::vector<sc::RunOutcome> outcomes;
   std::vector<std::string> rows;
   {
@@ -187,13 +239,16 @@ py::list fly_runs(const ProblemHandle& h, const py::object& t, const py::object&
       for (const int k : indices) {
         sc::RunOutcome r = sc::simulate_run(rp, nominal, problem.start, problem.spacecraft, problem.goal,
                                             problem.planner.model, dynamics, truth_env, opt,
-                                            sc::run_seed(cl.seed, static_cast<std::uint64_t>(k)), k);
+                                            sc::run_seed(cl.seed, static_cast<std::uint64_t>(k)), k, &certify_env,
+                                            &truth_env);
         rows.push_back(io::runs_csv_row(r, io::fnv1a64(io::run_csv_text(r))));
         if (!keep_trajectories) {
           std::vector<sc::State>().swap(r.states);
           std::vector<double>().swap(r.times_s);
           std::vector<sc::Control>().swap(r.applied);
           std::vector<sc::Control>().swap(r.commanded);
+          std::vector<sc::State>().swap(r.estimates);
+          std::vector<sc::FlightMode>().swap(r.modes);
         }
         outcomes.push_back(std::move(r));
       }
@@ -242,9 +297,20 @@ py::object summarize(const ProblemHandle& h, const py::list& records, bool open_
   return to_python(io::campaign_json(info, cl, sum, open_loop));
 }
 
+//! The problem the campaign's nominal plan is made for: a work-budget campaign (the default) is a
+//! function of its seeds, so its nominal plan too is made without the clock (src/campaign.cpp).
+ProblemHandle nominal_problem(const ProblemHandle& h, std::optional<std::uint64_t> seed) {
+  ProblemHandle n = h;
+  const io::ClosedLoopSettings cl = campaign_settings(n.s, seed);
+  if (cl.replan_budget_expansions > 0) n.s.problem.planner.time_budget_s = 0.0;
+  return n;
+}
+
 }  // namespace
 
 void bind_closed_loop(py::module_& m) {
+  m.def("nominal_problem", &nominal_problem, py::arg("problem"), py::arg("seed") = py::none(),
+        "The problem a campaign's nominal plan is made for (with a work budget: no wall clock), seed applied.");
   m.def("fly_runs", &fly_runs, py::arg("problem"), py::arg("t"), py::arg("x"), py::arg("u"), py::arg("indices"),
         py::arg("open_loop") = false, py::arg("seed") = py::none(), py::arg("keep_trajectories") = false,
         "Fly runs `indices` of the scenario's closed_loop campaign from the nominal plan (t, x, u); a list of "

@@ -12,7 +12,7 @@ from conftest import data, scenario
 CL6 = data("cl6.yaml")
 # Wall-clock measurements: they differ between any two campaigns, the CLI's included.
 MEASURED = {"wall_time_s", "jobs", "nominal_plan_latency_s", "replan_latency_s", "initial_plan_latency_s",
-            "runs_csv_fnv1a64", "scenario"}
+            "replan_cycle_cpu_s", "cycle_cpu_s", "runs_csv_fnv1a64", "scenario"}
 ROW_MEASURED = {"replan_latency_median_s", "replan_latency_max_s", "initial_plan_latency_s"}
 
 
@@ -50,7 +50,7 @@ def test_simulate_run_matches_the_cli_run(cli_campaign):
     cli_rows = rows_without_latency((cli_campaign / "cl6.runs.csv").read_text())
     mine = rows_without_latency(sbmpo._core.RUNS_CSV_HEADER + run.record["row"])
     assert mine[1] == cli_rows[3]  # header, runs 0, 1, 2: the run-file digest column included
-    cli_run = np.loadtxt(cli_campaign / "cl6" / "run-002.csv", delimiter=",", skiprows=1)
+    cli_run = np.loadtxt(cli_campaign / "cl6" / "run-002.csv", delimiter=",", skiprows=1, usecols=range(26))
     assert np.array_equal(cli_run[:, 0], run.t) and np.array_equal(cli_run[:, 1:14], run.x)
     assert np.array_equal(cli_run[:, 14:20], run.u) and np.array_equal(cli_run[:, 20:26], run.u_commanded)
 

@@ -11,8 +11,9 @@ from conftest import data
 
 CL6 = data("cl6.yaml")
 # Measured (wall clock) or not recomputable from the rows (merge.cpp's file comment).
-NOT_COMPARED = {"wall_time_s", "jobs", "nominal_plan_latency_s", "replan_latency_s", "runs_csv_fnv1a64",
-                "merged_from", "merge_notes", "scenario"}
+NOT_COMPARED = {"wall_time_s", "jobs", "nominal_plan_latency_s", "replan_latency_s", "initial_plan_latency_s",
+                "replan_expansions",
+                "replan_cycle_cpu_s", "cycle_cpu_s", "runs_csv_fnv1a64", "merged_from", "merge_notes", "scenario"}
 
 
 def close(a, b):
@@ -56,8 +57,9 @@ def test_merge_equals_unsharded(shards):
     for k in whole:
         if k not in NOT_COMPARED:
             assert close(merged[k], whole[k]), k
-    # Measured latencies: each run's max survives in its row, the median / p99 of all replans do not.
+    # Per-replan figures: the shards' largest survives, the median / p99 of all replans do not.
     assert merged["replan_latency_s"]["max"] > 0 and merged["replan_latency_s"]["median"] is None
+    assert merged["replan_expansions"]["max"] == whole["replan_expansions"]["max"]  # work, not time: exact
     assert merged["merged_from"] == [str(root / "s0"), str(root / "s1")]
     assert no_latency(root / "merged" / "cl6.runs.csv") == no_latency(root / "all" / "cl6.runs.csv")
     for f in sorted(os.listdir(root / "all" / "cl6")):

@@ -1,6 +1,6 @@
-# tests/python: paper-cluttered-closed-loop.yaml reduced to 6 runs, with a replan budget no replan
-# reaches (20 s), so every replan ends on its iteration limits and the runs are deterministic
-# (a wall-clock budget that cuts replans short makes runs depend on the machine's speed).
+# tests/python: paper-cluttered-closed-loop.yaml reduced to 6 runs. Its replans have a work budget
+# (replan_budget_expansions, the default), so the runs are deterministic; replan_budget_s (20 s,
+# unused with a work budget) is high so that a wall-clock budget would not cut them short either.
 #
 name: cl6
 start:
