@@ -70,8 +70,8 @@ def campaign(exe, runs):
         print("  %-16s CLI %s  Python %s" % (k, cli[k], s[k]))
     for k in ("delta_v_mps",):
         print("  %-16s CLI %s  Python %s" % (k, cli[k], s[k]))
-    print("  (replan_budget_s = %s s of wall clock: replans cut short by it differ between any two campaigns)"
-          % cli["replan_budget_s"])
+    same = all(cli[k] == s[k] for k in ("successes", "collisions", "delta_v_mps", "final_error", "duration_s"))
+    print("  statistics (successes, collisions, delta-v, final errors, durations) identical: %s" % same)
 
 
 def main():
