@@ -8,6 +8,10 @@ from conftest import data
 distributed = pytest.importorskip("distributed")
 
 
+# runs.csv's columns, in the CLI's order (include/sbmpo/io/campaign_csv.hpp, kRunsHeader).
+RUNS_HEADER = sbmpo._core.RUNS_CSV_HEADER.strip().split(",")
+
+
 def test_local_cluster_equals_local():
     from dask.distributed import Client, LocalCluster
     p = sbmpo.Problem.from_yaml(data("cl6.yaml"))
@@ -20,7 +24,12 @@ def test_local_cluster_equals_local():
     for k in ("successes", "collisions", "delta_v_mps", "final_error", "replans_total", "duration_s",
               "worst_obstacle_clearance_m", "success_rate"):
         assert dist.summary[k] == local.summary[k], k
-    strip = [r["row"].split(",") for r in local.records], [r["row"].split(",") for r in dist.records]
-    for a, b in zip(*strip):  # every column but the three latencies (15, 16, 17)
-        assert a[:15] + a[18:] == b[:15] + b[18:]
+    clock = {"replan_latency_median_s", "replan_latency_max_s", "initial_plan_latency_s"}
+
+    def keep(row):  # every column but the clock's (by name, from the CLI's runs.csv header)
+        cells = row.split(",")
+        return [c for n, c in zip(RUNS_HEADER, cells) if n not in clock]
+
+    for a, b in zip(local.records, dist.records):
+        assert keep(a["row"]) == keep(b["row"])
 

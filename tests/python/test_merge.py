@@ -25,7 +25,11 @@ def close(a, b):
 
 
 def no_latency(path):
-    return [line.split(",")[:15] + line.split(",")[18:] for line in open(path).read().splitlines()]
+    """runs.csv's cells without the clock's columns (chosen by the header's names)."""
+    lines = open(path).read().splitlines()
+    names = lines[0].split(",")
+    clock = {"replan_latency_median_s", "replan_latency_max_s", "initial_plan_latency_s"}
+    return [[c for n, c in zip(names, line.split(",")) if n not in clock] for line in lines]
 
 
 @pytest.fixture(scope="module")
