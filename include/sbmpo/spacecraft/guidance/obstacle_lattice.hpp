@@ -89,14 +89,15 @@ class ObstacleLattice {
   bool shape(int nx, int ny, int nz) noexcept {
     if (nx < 1 || ny < 1 || nz < 1 || !fits(nx, ny, nz)) return false;
     n_[0] = nx, n_[1] = ny, n_[2] = nz;
-    const std::size_t total = static_cast<std::size_t>(nx + 2) * (ny + 2) * (nz + 2);
+    const std::size_t total =
+        static_cast<std::size_t>(nx + 2) * static_cast<std::size_t>(ny + 2) * static_cast<std::size_t>(nz + 2);
     std::fill(dist_.begin(), dist_.begin() + static_cast<std::ptrdiff_t>(total), kInf);
     std::fill(parent_.begin(), parent_.begin() + static_cast<std::ptrdiff_t>(total), kNoParent);
     std::fill(flags_.begin(), flags_.begin() + static_cast<std::ptrdiff_t>(total), kOutside);
     for (int z = 0; z < nz; ++z)
       for (int y = 0; y < ny; ++y) {
         const std::size_t row = static_cast<std::size_t>(index(0, y, z));
-        std::fill(flags_.begin() + static_cast<std::ptrdiff_t>(row), flags_.begin() + static_cast<std::ptrdiff_t>(row + nx),
+        std::fill(flags_.begin() + static_cast<std::ptrdiff_t>(row), flags_.begin() + static_cast<std::ptrdiff_t>(row + static_cast<std::size_t>(nx)),
                   std::uint8_t{0});
       }
     reached_ = 0;
@@ -190,7 +191,8 @@ class ObstacleLattice {
       ++cur;
     }
     const float hf = static_cast<float>(h);
-    const std::size_t total = static_cast<std::size_t>(n_[0] + 2) * (n_[1] + 2) * (n_[2] + 2);
+    const std::size_t total = static_cast<std::size_t>(n_[0] + 2) * static_cast<std::size_t>(n_[1] + 2) *
+                              static_cast<std::size_t>(n_[2] + 2);
     for (std::size_t i = 0; i < total; ++i)
       if (dist_[i] < kInf) dist_[i] *= hf;
     return true;
