@@ -152,8 +152,10 @@ struct Tally {
       return;
     }
     ++proposals;
-    static const char* kinds[] = {"none", "body_axis_bang_bang", "curved_bang_bang",
-                                  "straight_line", "finite_burn_two_impulse", "minimum_energy"};
+    static const char* kinds[] = {"none", "body_axis_bang_bang", "curved_bang_bang", "straight_line",
+                                  "finite_burn_two_impulse", "minimum_energy", "aligned_burns"};
+    static_assert(sizeof(kinds) / sizeof(kinds[0]) == static_cast<std::size_t>(sc::TransferKind::AlignedBurns) + 1,
+                  "one name per TransferKind");
     ++transfers[kinds[static_cast<int>(r.transfer)]];
     if (!f->controls_ok) ++bad_controls;
     if (!f->edges_valid) ++bad_edges;
