@@ -28,6 +28,7 @@
 #include "ordered_rows.hpp"
 #include "plan_step.hpp"
 #include "plot.hpp"
+#include "campaign_setup.hpp"
 #include "progress.hpp"
 #include "sbmpo/io/campaign_csv.hpp"
 #include "sbmpo/io/campaign_folder.hpp"
@@ -56,47 +57,6 @@ std::string file_stem(const std::string& name) {
   }
   if (s.empty() || s[0] == '.') s = "scenario" + s;
   return s;
-}
-
-sc::Dispersions to_library(const io::ClosedLoopSettings::Dispersions& d) {
-  constexpr double deg = 3.14159265358979323846 / 180.0;
-  sc::Dispersions o;
-  o.start_position_m = d.start_position_m;
-  o.start_velocity_mps = d.start_velocity_mps;
-  o.start_attitude_rad = d.start_attitude_deg * deg;
-  o.start_angular_velocity_radps = d.start_angular_velocity_deg_s * deg;
-  o.navigation_position_m = d.navigation_position_m;
-  o.navigation_velocity_mps = d.navigation_velocity_mps;
-  o.navigation_attitude_rad = d.navigation_attitude_deg * deg;
-  o.navigation_angular_velocity_radps = d.navigation_angular_velocity_deg_s * deg;
-  o.thrust_scale = d.thrust_scale;
-  o.thrust_misalignment_rad = d.thrust_misalignment_deg * deg;
-  o.torque_scale = d.torque_scale;
-  return o;
-}
-
-//! The goal's closing speed along the port axis, m/s (0 without a port): the tightened
-//! closing-speed floor keeps it reachable.
-double goal_closing_speed(const sc::Problem& problem) {
-  return problem.approach.enabled ? std::fmax(0.0, -problem.goal.velocity_mps.dot(problem.approach.port_axis)) : 0.0;
-}
-
-//! The replanning planners' problem: the scenario's settings, the replan budget as their budget:
-//! work (expansions, no clock: deterministic) or, with replan_budget_expansions 0, the wall clock;
-//! (1 - thrust_reserve) of the thrust box, the rest being the tracking law's authority.
-sc::Problem replan_problem_of(const sc::Problem& problem, const io::ClosedLoopSettings& cl) {
-  sc::Problem p = problem;
-  const bool work_budget = cl.replan_budget_expansions > 0;
-  p.planner.time_budget_s = work_budget ? 0.0 : cl.replan_budget_s;
-  if (work_budget) p.planner.max_iterations = cl.replan_budget_expansions;
-  p.spacecraft.max_thrust_N *= 1.0 - cl.thrust_reserve;
-  p.planner.improve_iterations = cl.replan_improve_iterations;
-  p.goal.tolerance.position_m *= cl.replan_goal_scale;
-  p.goal.tolerance.velocity_mps *= cl.replan_goal_scale;
-  p.goal.tolerance.attitude_rad *= cl.replan_goal_scale;
-  p.goal.tolerance.angular_velocity_radps *= cl.replan_goal_scale;
-  p.approach = sc::tightened(problem.approach, cl.approach_margin, goal_closing_speed(problem));
-  return p;
 }
 
 //! One finished run on its way to runs.csv and the summary.
@@ -158,7 +118,7 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   // The truth the runs fly in (closed_loop.truth, .thrusters, the navigation's correlation and
   // bias; today's models with the defaults), checked before anything is written or planned.
   std::string truth_key, truth_error;
-  const io::TruthModels models = io::truth_models(cl, s.problem, to_library(cl.dispersions), truth_key, truth_error);
+  const io::TruthModels models = io::truth_models(cl, s.problem, library_dispersions(cl.dispersions), truth_key, truth_error);
   if (!truth_key.empty()) {
     say(io::ScenarioError::format(s.file, truth_key, truth_error));
     return kExitInvalid;
@@ -193,13 +153,10 @@ int run_closed_loop(const ClosedLoopArgs& a) {
   if (const std::string err = check_plotter(base + ".closed_loop.png", true); !err.empty())
     return out_dir.fail_with("sbmpo-plan: " + err);
 
-  // A work-budget campaign (the default) is a function of its seeds: the nominal plan too is made
-  // without the clock (bounded by planner.max_iterations).
-  if (cl.replan_budget_expansions > 0) s.problem.planner.time_budget_s = 0.0;
+  apply_campaign_budget(s.problem, cl);
   // The nominal plan, from the undispersed start.
   const sc::Problem problem = s.problem;  // before plan_scenario charges the load time
-  // The nominal plan aims inside the approach rules by closed_loop.approach_margin.
-  s.problem.approach = sc::tightened(problem.approach, cl.approach_margin, goal_closing_speed(problem));
+  s.problem = nominal_problem_of(problem, cl);
   Planner nominal_planner;
   ProgressLine progress(!a.quiet && ::isatty(2));
   const PlanRun nominal_run = plan_scenario(nominal_planner, s, start, &progress);
@@ -212,32 +169,15 @@ int run_closed_loop(const ClosedLoopArgs& a) {
                              kExitNoSolution);
   const Planner::ResultType nominal = *nominal_run.result;  // a copy: workers share it
 
-  // The truth checker: the problem's environment with a zero margin (touching is failing).
-  sc::Problem truth_problem = problem;
-  truth_problem.planner.clearance_m = 0.0;
-  truth_problem.planner.imminent_collision = false;
+  // The truth checker, the certifying checker and the replanners (campaign_setup.hpp).
   Environment truth_env;
-  if (const sc::ProblemError e = build_environment(truth_problem, truth_env))
+  if (const sc::ProblemError e = build_environment(truth_problem_of(problem), truth_env))
     return out_dir.fail_with(io::ScenarioError::format(s.file, e.field, e.message));
-  // The checker guidance certifies with: the problem's, keeping certify_clearance_fraction of
-  // its clearance from the obstacles (the rest absorbs the tracking errors).
-  sc::Problem certify_problem = problem;
-  certify_problem.planner.clearance_m *= cl.certify_clearance_fraction;
-  certify_problem.approach = sc::tightened(problem.approach, 0.5 * cl.approach_margin, goal_closing_speed(problem));
   Environment certify_env;
-  if (const sc::ProblemError e = build_environment(certify_problem, certify_env))
+  if (const sc::ProblemError e = build_environment(certify_problem_of(problem, cl), certify_env))
     return out_dir.fail_with(io::ScenarioError::format(s.file, e.field, e.message));
   const sc::Problem replan_problem = replan_problem_of(problem, cl);
-  const bool work_budget = cl.replan_budget_expansions > 0;
-  sc::ClosedLoopOptions opt;
-  opt.dispersions = to_library(cl.dispersions);
-  opt.replan = !a.open_loop;
-  opt.replan_every_s = cl.replan_every_s;
-  opt.replan_budget_s = work_budget ? 0.0 : cl.replan_budget_s;
-  opt.initial_budget_s = work_budget ? 0.0 : problem.planner.time_budget_s;  // the plan before the flight
-  opt.control_rate_hz = cl.control_rate_hz;
-  opt.supervisor.abort_horizon_s = cl.abort_horizon_s;
-  opt.capture = sc::make_capture_region(problem.approach, problem.goal.tolerance.position_m, problem.goal.attitude);
+  const sc::ClosedLoopOptions opt = closed_loop_options(problem, cl, a.open_loop);
 
   // Temporaries, created while one thread runs: the runs folder and runs.csv.
   if (std::string err = folder.create(); !err.empty()) return out_dir.fail_with("sbmpo-plan: " + err);

@@ -19,6 +19,7 @@
 #include <pybind11/stl.h>
 
 #include "bind.hpp"
+#include "campaign_setup.hpp"
 #include "sbmpo/io/campaign_csv.hpp"
 #include "sbmpo/io/campaign_json.hpp"
 #include "sbmpo/io/closed_loop_truth.hpp"
@@ -31,36 +32,9 @@ namespace {
 namespace sc = sbmpo::spacecraft;
 using app::Environment;
 
-// The same set-up as src/campaign.cpp (its helpers are private to that file).
-sc::Dispersions library_dispersions(const io::ClosedLoopSettings::Dispersions& d) {
-  constexpr double deg = 3.14159265358979323846 / 180.0;
-  sc::Dispersions o;
-  o.start_position_m = d.start_position_m;
-  o.start_velocity_mps = d.start_velocity_mps;
-  o.start_attitude_rad = d.start_attitude_deg * deg;
-  o.start_angular_velocity_radps = d.start_angular_velocity_deg_s * deg;
-  o.navigation_position_m = d.navigation_position_m;
-  o.navigation_velocity_mps = d.navigation_velocity_mps;
-  o.navigation_attitude_rad = d.navigation_attitude_deg * deg;
-  o.navigation_angular_velocity_radps = d.navigation_angular_velocity_deg_s * deg;
-  o.thrust_scale = d.thrust_scale;
-  o.thrust_misalignment_rad = d.thrust_misalignment_deg * deg;
-  o.torque_scale = d.torque_scale;
-  return o;
-}
-
-sc::Problem replanning_problem(const sc::Problem& problem, const io::ClosedLoopSettings& cl) {
-  sc::Problem p = problem;
-  const bool work_budget = cl.replan_budget_expansions > 0;  // expansions, no clock: deterministic
-  p.planner.time_budget_s = work_budget ? 0.0 : cl.replan_budget_s;
-  if (work_budget) p.planner.max_iterations = cl.replan_budget_expansions;
-  p.spacecraft.max_thrust_N *= 1.0 - cl.thrust_reserve;  // the rest: the tracking law's authority
-  p.planner.improve_iterations = cl.replan_improve_iterations;
-  for (double* t : {&p.goal.tolerance.position_m, &p.goal.tolerance.velocity_mps, &p.goal.tolerance.attitude_rad,
-                    &p.goal.tolerance.angular_velocity_radps})
-    *t *= cl.replan_goal_scale;
-  return p;
-}
+// The campaign's set-up is src/campaign_setup.hpp's, the CLI's own.
+using app::apply_campaign_budget;
+using app::library_dispersions;
 
 //! The scenario's closed_loop settings with the seed override (the CLI's --seed: the campaign's
 //! seed and the planner's), or ScenarioError when the block is missing.
@@ -203,6 +177,7 @@ py::list fly_runs(const ProblemHandle& h, const py::object& t, const py::object&
       throw py::value_error("closed_loop.runs: run " + std::to_string(k) + " is beyond the campaign's " +
                             std::to_string(cl.runs) + " runs (0 .. " + std::to_string(cl.runs - 1) + ")");
   const app::Planner::ResultType nominal = result_from_arrays(t, x, u);
+  apply_campaign_budget(s.problem, cl);
   const sc::Problem& problem = s.problem;
   // The truth the runs fly in (closed_loop.truth, .thrusters, the navigation's correlation and
   // bias), chosen as the CLI's campaign chooses it (io/closed_loop_truth.hpp).
@@ -210,34 +185,19 @@ py::list fly_runs(const ProblemHandle& h, const py::object& t, const py::object&
   const io::TruthModels models =
       io::truth_models(cl, problem, library_dispersions(cl.dispersions), truth_key, truth_error);
   if (!truth_key.empty()) throw io::ScenarioError(s.file, truth_key, truth_error);
-  sc::Problem truth_problem = problem;  // touching is failing: no margin
-  truth_problem.planner.clearance_m = 0.0;
-  truth_problem.planner.imminent_collision = false;
   Environment truth_env, env;
-  if (const sc::ProblemError e = app::build_environment(truth_problem, truth_env))
+  if (const sc::ProblemError e = app::build_environment(app::truth_problem_of(problem), truth_env))
     throw io::ScenarioError(s.file, e.field, e.message);
-  // The checker guidance certifies with: the problem's, keeping certify_clearance_fraction of
-  // its clearance from the obstacles (the rest absorbs the tracking errors).
-  sc::Problem certify_problem = problem;
-  certify_problem.planner.clearance_m *= cl.certify_clearance_fraction;
   Environment certify_env;
-  if (const sc::ProblemError e = app::build_environment(certify_problem, certify_env))
+  if (const sc::ProblemError e = app::build_environment(app::certify_problem_of(problem, cl), certify_env))
     throw io::ScenarioError(s.file, e.field, e.message);
-  const sc::Problem replan_problem = replanning_problem(problem, cl);
+  const sc::Problem replan_problem = app::replan_problem_of(problem, cl);
   if (const sc::ProblemError e = app::build_environment(replan_problem, env))
     throw io::ScenarioError(s.file, e.field, e.message);
   app::Planner planner;
   if (const sc::ProblemError e = planner.configure(replan_problem, std::move(env)))
     throw io::ScenarioError(s.file, e.field, e.message);
-  sc::ClosedLoopOptions opt;
-  opt.dispersions = library_dispersions(cl.dispersions);
-  opt.replan = !open_loop;
-  opt.replan_every_s = cl.replan_every_s;
-  const bool work_budget = cl.replan_budget_expansions > 0;
-  opt.replan_budget_s = work_budget ? 0.0 : cl.replan_budget_s;
-  opt.initial_budget_s = work_budget ? 0.0 : problem.planner.time_budget_s;
-  opt.control_rate_hz = cl.control_rate_hz;
-  opt.supervisor.abort_horizon_s = cl.abort_horizon_s;
+  const sc::ClosedLoopOptions opt = app::closed_loop_options(problem, cl, open_loop);
   std::vector<sc::RunOutcome> outcomes;
   std::vector<std::string> rows;
   {
@@ -320,7 +280,8 @@ py::object summarize(const ProblemHandle& h, const py::list& records, bool open_
 ProblemHandle nominal_problem(const ProblemHandle& h, std::optional<std::uint64_t> seed) {
   ProblemHandle n = h;
   const io::ClosedLoopSettings cl = campaign_settings(n.s, seed);
-  if (cl.replan_budget_expansions > 0) n.s.problem.planner.time_budget_s = 0.0;
+  apply_campaign_budget(n.s.problem, cl);
+  n.s.problem = app::nominal_problem_of(n.s.problem, cl);  // as the CLI plans its nominal
   return n;
 }
 
