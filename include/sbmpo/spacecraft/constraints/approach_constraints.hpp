@@ -22,7 +22,7 @@
 //!
 //! ### How they are applied
 //!  - state_valid(x): cone, closing speed and keep-out at x, and passive safety from x.
-//!  - both edge_valid, with passive_spacing_s > 0 (default 0: off): passive safety also from the
+//!  - both edge_valid, with passive_spacing_s > 0 (default 1 s; 0: off): passive safety also from the
 //!    edge's interior Hermite states at most that far apart (at most 256 per edge), before any
 //!    other test: the rule then holds between the waypoints too, sampled (not bounded).
 //!  - edge_valid(from, u, to, dt): `to` as state_valid does (`from` was checked when it was
@@ -76,11 +76,10 @@ struct ApproachCheckOptions {
   int drift_samples = 64;             //!< HCW drift: initial intervals over the horizon
   int max_drift_depth = 16;           //!< HCW drift: bisection depth of an undecided interval
   //! Passive safety between an edge's end states: from its Hermite states at most this far
-  //! apart in time, s (at most 256 per edge; 0: only at the states the planner creates). Off
-  //! by default: the guided connection (approach_connector.hpp) crosses the corridor's mouth
-  //! too fast for it and then finds no approach in free space (and in the no-allocation test's
-  //! approaches); 1 s is the whole-path rule of issue 22, which the verifier checks.
-  double passive_spacing_s = 0.0;
+  //! apart in time, s (at most 256 per edge; 0: only at the states the planner creates). The
+  //! default 1 s is the whole-path rule of issue 22, the spacing the verifier checks, so a plan
+  //! the planner calls solved keeps passive safety between its waypoints too.
+  double passive_spacing_s = 1.0;
 };
 
 //! The worst margin of each rule along a trajectory (margins_along); NaN: the rule is off or no

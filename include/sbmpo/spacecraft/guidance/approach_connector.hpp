@@ -19,8 +19,10 @@
 //!     at the port), so the chaser coasts in at the contact speed.
 //!
 //! Each piece's velocity command is governed: the speed is the largest of a geometric ladder
-//! (x 0.7 per rung) whose predicted end state keeps the closing-speed limit, stays out of the
-//! keep-out sphere and is passively safe (ApproachConstraints). The translation command is
+//! (x 0.7 per rung) whose predicted piece passes the approach rules' edge check, as the planner
+//! will check it (ApproachConstraints::edge_valid: the end state, and passive safety from the
+//! states between, 1 s apart by default, so that the mouth of the corridor is crossed slowly
+//! enough to be passively safe). The translation command is
 //! a = a_ff - a_nat(r, v) + (v_cmd - v) / tau, turned into body thrust and clipped to the thrust
 //! box; any firing thruster within the plume range whose exhaust would come within the plume
 //! half angle (+ 3 deg) of the line to the port is switched off. The attitude is held on the
@@ -191,7 +193,8 @@ class ApproachConnector {
           if (last) c.segment<3>(kThrust).setZero();
           next = model_.step(x, c, hk);
           if (!next.allFinite()) return decline(3, phase, k, x);
-          if (rules_.first_violation(next) != ApproachRule::None) continue;
+          // The whole piece, as the planner will check it (passive safety between its ends too).
+          if (!rules_.edge_valid(x, c, next, hk)) continue;
           if (phase != 2) {
             State want = next;
             want.segment<3>(kVel) = want_v;
