@@ -103,6 +103,11 @@ inline spacecraft::ClosedLoopOptions closed_loop_options(const spacecraft::Probl
   opt.control_rate_hz = cl.control_rate_hz;
   opt.supervisor.abort_horizon_s = cl.abort_horizon_s;
   opt.capture = spacecraft::make_capture_region(problem.approach, problem.goal.tolerance.position_m, problem.goal.attitude);
+  // A docking (the problem has a port) ends at the first arrival: the mechanism latches.
+  // Committed within the plume range, where no fallback keeps every rule (arrival.hpp).
+  const double commit_m = problem.approach.plume.enabled ? problem.approach.plume.range_m : 0.0;
+  opt.supervisor.arrival = spacecraft::make_arrival_region(problem.approach.enabled, opt.capture, problem.goal, commit_m,
+                                                           problem.approach.port_axis);
   return opt;
 }
 

@@ -1,6 +1,8 @@
-# Closed-loop Monte Carlo campaign of the fly-around approach (examples/scenarios/approach/flyaround-hcw.yaml,
-# unchanged) with the closed_loop block and dispersions of paper-cluttered-hcw-closed-loop.yaml.
-# Success asks for the goal tolerance and every approach rule kept on the executed truth.
+# Closed-loop Monte Carlo campaign of the fly-around approach (examples/scenarios/approach/flyaround-hcw.yaml),
+# with the closed_loop block and dispersions of paper-cluttered-hcw-closed-loop.yaml.
+# Changed from the open-loop scenario: the cone's apex lies 0.6 m behind the port and a run docks
+# inside the capture envelope (approach.capture); success asks for that and every approach rule
+# kept on the executed truth.
 # Fly-around under HCW at 400 km: the chaser starts 120 m ahead of the target on the +V-bar and
 # docks at a port on the far (-y) face, so it must go around the keep-out sphere first.
 name: approach-flyaround-hcw-closed-loop
@@ -15,11 +17,13 @@ obstacles:
   - box: {center: [0.0, 0.0, 0.0], size: [3.0, 2.8, 3.0], target: true}
 approach:
   port: {position: [0.0, -2.0, 0.0], axis: [0.0, -1.0, 0.0]}
-  cone: {half_angle_deg: 10.0, range_m: 30.0}
+  cone: {half_angle_deg: 10.0, range_m: 30.0, apex_offset_m: 0.6}   # 0.106 m wide at the port
   closing_speed: {per_m: 0.01, floor_mps: 0.03}
   keep_out_sphere: {center: [0.0, 0.0, 0.0], radius_m: 20.0}
   plume: {range_m: 20.0, half_angle_deg: 30.0}
   passive_safety: {horizon_s: 1800.0}
+  # the docking mechanism: a run docks when it reaches the port inside this envelope
+  capture: {lateral_m: 0.1, angle_deg: 5.0, closing_speed_min_mps: 0.005, closing_speed_max_mps: 0.04}
 closed_loop:                              # sbmpo-plan THIS.yaml --closed-loop --out DIR
   runs: 100                               # Monte Carlo runs
   seed: 1                                 # run k has the seed run_seed(1, k) (runs.csv lists it)

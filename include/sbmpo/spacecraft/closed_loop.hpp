@@ -32,7 +32,8 @@
 //!    trajectory holds one applied control;
 //!  - the run stops at the end of the plan being flown (a plan whose start is already inside the
 //!    goal ends at once; a fallback is not a plan), or at `max_time_factor` times the nominal
-//!    duration;
+//!    duration; in a docking (supervisor.arrival enabled, flight/arrival.hpp) also at the first
+//!    truth state inside the arrival region (capture envelope or goal): the mechanism latches;
 //!  - success: the true final state is inside the goal tolerance (or, with opt.capture, inside
 //!    the docking port's capture envelope, approach_capture.hpp), and every truth sample passed
 //!    the checker's state check and every truth piece its edge check (edge_collision_free
@@ -285,6 +286,7 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
   check_state(x, 0.0);
 
   constexpr double kEps = 1e-9;
+  bool arrived = false;  // docked: the truth entered supervisor.arrival
   ActuatorPiece pieces[kMaxActuatorPieces];
   for (long long guard = 0;; ++guard) {
     if (guard >= limits::kMaxSimulationSteps) {
@@ -323,17 +325,27 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
       out.delta_v_mps += ua.segment<3>(kThrust).norm() * (nt - t) / mass_kg;
       out.propellant_delta_v_mps += ua.segment<3>(kThrust).lpNorm<1>() * (nt - t) / mass_kg;
       if (is_fallback(mode)) out.fallback_time_s += nt - t;
-      if (out.collision_free && !edge_ok(truth_checker, x, ua, nx, nt - t)) {
+      // The edge is judged with the thrusters that FIRE (the command's per-axis signs), not the
+      // applied force: a thrust misalignment tilts a lateral thruster's force a little toward
+      // the port without firing the thruster that exhausts at it (the plume rule).
+      Control firing = ua;
+      firing.segment<3>(kThrust) = uc.segment<3>(kThrust);
+      if (out.collision_free && !edge_ok(truth_checker, x, firing, nx, nt - t)) {
         out.collision_free = false;
         out.first_violation_time_s = t;
-        out.obstacle_contact = detail::flight::obstacles_reject_edge(truth_checker, x, ua, nx, nt - t);
+        out.obstacle_contact = detail::flight::obstacles_reject_edge(truth_checker, x, firing, nx, nt - t);
         out.rule_violation = !out.obstacle_contact;
       }
       x = nx;
       t = nt;
       check_state(x, t);
       if (!detail::closed_loop::plant_ok(plant)) break;
+      if (opt.supervisor.arrival.contains(x)) {
+        arrived = true;
+        break;
+      }
     }
+    if (arrived) break;
     if (!detail::closed_loop::plant_ok(plant)) {  // the truth cannot go on (its status says why)
       out.aborted = true;
       break;

@@ -100,12 +100,17 @@ def verify(scenario, plan, **options):
     sc = load_scenario(scenario, base_dir=base_dir)
     plan_name = os.fspath(plan) if isinstance(plan, (str, bytes, os.PathLike)) else "<rows>"
     rows = plan_csv.read_plan(plan)
-    return _Verification(sc, rows, plan_name, opt).run()
+    v = _Verification(sc, rows, plan_name, opt)
+    if opt["executed_run"]:
+        v.commanded = plan_csv.read_commanded(plan)
+    return v.run()
 
 
 class _Verification:
     def __init__(self, sc, rows, plan_name, opt):
         self.sc, self.rows, self.opt = sc, rows, opt
+        # An executed run's commanded controls (which thrusters fire: the plume rule), or None.
+        self.commanded = None
         self.report = {"scenario": sc.path or sc.name, "plan": plan_name, "name": sc.name,
                        "verified": None, "checks": {}, "failures": [], "notes": [],
                        "options": dict(opt)}
@@ -432,7 +437,10 @@ class _Verification:
                                               else None), res.get("zone"),
                                          self._where(res["row"], res["t_s"])))
         if ap.plume is not None:
-            res = appr.plume_rule(ap, poses, self.rows[:, 14:20],
+            # The thrusters that fire: an executed run's commanded ones (its applied force is
+            # tilted by the thrust misalignment, not fired by the thruster it leans toward).
+            firing = self.commanded if self.commanded is not None else self.rows[:, 14:20]
+            res = appr.plume_rule(ap, poses, firing,
                                   self.sc.spacecraft.max_thrust, o["angle_tol_deg"], traj,
                                   self._row_end_poses())
             self._note("approach.plume", res)

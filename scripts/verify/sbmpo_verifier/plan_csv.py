@@ -47,6 +47,22 @@ def read_plan(source, where=None):
     return rows
 
 
+def read_commanded(path):
+    """(N, 6) float array of an executed run's COMMANDED controls (cmd_ux..cmd_tauz), or None
+    for a file without them. They say which thrusters fire (the plume rule is about the
+    thrusters, not about the applied force, which a thrust misalignment tilts); read_plan has
+    checked the file."""
+    if not (isinstance(path, (str, bytes)) or hasattr(path, "__fspath__")):
+        return None
+    with open(path, "r", encoding="utf-8", newline="") as f:
+        lines = f.read().split("\n")
+    if not lines or not lines[0].rstrip("\r").startswith(HEADER + EXECUTED_EXTRA):
+        return None
+    n = len(COLUMNS)
+    out = [[float(v) for v in ln.rstrip("\r").split(",")[n:n + 6]] for ln in lines[1:] if ln.strip()]
+    return np.asarray(out, dtype=float)
+
+
 def _read_file(path):
     try:
         with open(path, "r", encoding="utf-8", newline="") as f:

@@ -15,7 +15,8 @@
 //!     replan at once (unless a replan was already tried in this cycle); when that gives no
 //!     certified plan, enter the fallback the supervisor chooses (coast, avoid, hold). A replan
 //!     that fails therefore never leaves the vehicle flying a plan the checker rejected while
-//!     a verified fallback exists; when none does (every candidate predicted to break the
+//!     a verified fallback exists (except in a committed final approach, supervisor.arrival:
+//!     there the plan is flown on while its prediction keeps clear of the hazards); when none does (every candidate predicted to break the
 //!     hazards within abort_horizon_s), a rejected plan whose prediction is still contact-free
 //!     (the optional `contact` checker: no margin) is flown on, flagged flying_uncertified,
 //!     rather than a fallback predicted to touch something.
@@ -77,6 +78,9 @@ struct CycleReport {
   bool plan_finished = false;              //!< a plan is flown and it has ended: arrived
   bool saturated = false;                  //!< the tracking law clipped an axis
   bool certification_failed = false;       //!< the plan flown until now was not certified
+  //! ... and is flown on, the final approach being committed (arrival.hpp, commit_range_m):
+  //! its prediction keeps clear of the hazards.
+  bool committed = false;
   //! ... and is flown on all the same: no fallback could be verified and the plan's prediction
   //! is contact-free (the `contact` checker) over the certification horizon.
   bool flying_uncertified = false;
@@ -151,7 +155,12 @@ class Guidance {
           adopted = try_replan(t_s, estimate, ReplanCause::Certification);
           if (adopted) schedule_after(t_s);
         }
-        if (!adopted) {
+        if (!adopted && opt_.supervisor.arrival.committed(estimate) &&
+            supervisor_.certify_against(hazards_, adopted_plan_view(*rp_), t_s, estimate, true).ok) {
+          // The committed final approach (arrival.hpp): flown on while clear of the hazards.
+          rep.flying_uncertified = true;
+          rep.committed = true;
+        } else if (!adopted) {
           // No verified fallback either: a plan predicted contact-free is the better bet than
           // a fallback predicted to touch something.
           const FallbackChoice f = choose(estimate);

@@ -22,6 +22,7 @@
 #include <utility>
 
 #include "sbmpo/constraints.hpp"
+#include "sbmpo/spacecraft/attitude.hpp"
 #include "sbmpo/spacecraft/constraints/approach_constraints.hpp"
 #include "sbmpo/spacecraft/constraints/obstacle_field.hpp"
 #include "sbmpo/spacecraft/flight/tracking.hpp"
@@ -145,27 +146,46 @@ Eigen::Vector3d approach_axis_of(const C&) noexcept {
   return Eigen::Vector3d::Zero();
 }
 
-//! The thrusters the checker's plume rule lets fire at the pose of `x`: those whose exhaust keeps
-//! the rule's angle (plus the planner's plume margin) from the direction to the port; every one
-//! for a checker without the rule or out of its range.
-inline ThrustMask thrust_mask_of(const ApproachConstraints& a, const State& x) noexcept {
+//! The thrusters the checker's plume rule lets fire at the pose of `x` and over the next
+//! `lookahead_s` seconds of straight flight at its velocity (a command is held that long, and
+//! the rule applies from the first instant inside the plume range): those whose exhaust keeps
+//! the rule's angle (plus the planner's plume margin) from the direction to the port at both
+//! ends; every one for a checker without the rule or out of its range.
+inline ThrustMask thrust_mask_of(const ApproachConstraints& a, const State& x, double lookahead_s = 0.0) noexcept {
   ThrustMask m;
   if (!a.enabled() || !a.rules().plume.enabled) return m;
   const Eigen::Vector3d r = x.segment<3>(kPos);
+  const Eigen::Vector3d ahead = r + x.segment<3>(kVel) * std::fmax(lookahead_s, 0.0);
   const Eigen::Vector4d q = x.segment<4>(kQuat);
+  // Within the plume range (and a metre), an estimate a few centimetres from the port may lie
+  // on the wrong side of it: the exhaust must also keep the angle from the port's axis pointing
+  // back at the port (-axis), where the chaser's real direction to the port is.
+  const ApproachRules& ru = a.rules();
+  const bool near_port = (r - ru.port_position_m).norm() <= ru.plume.range_m + 1.0 ||
+                         (ahead - ru.port_position_m).norm() <= ru.plume.range_m + 1.0;
+  const Eigen::Matrix3d R = rotation_matrix(Quat(q));
+  const double keep = ru.plume.half_angle_rad + a.options().plume_margin_rad;
   for (int k = 0; k < 3; ++k)
     for (int sgn = 0; sgn < 2; ++sgn) {
       Eigen::Vector3d u = Eigen::Vector3d::Zero();
       u[k] = sgn == 0 ? 1.0 : -1.0;  // any thrust above the firing threshold: its exhaust direction
-      m.allowed[k][sgn] = a.plume_margin_rad(r, q, u) >= a.options().plume_margin_rad;
+      bool ok = a.plume_margin_rad(r, q, u) >= a.options().plume_margin_rad &&
+                a.plume_margin_rad(ahead, q, u) >= a.options().plume_margin_rad;
+      if (ok && near_port) {
+        const Eigen::Vector3d exhaust = -(sgn == 0 ? 1.0 : -1.0) * R.col(k);
+        const Eigen::Vector3d back = -ru.port_axis;
+        ok = std::atan2(exhaust.cross(back).norm(), exhaust.dot(back)) >= keep;
+      }
+      m.allowed[k][sgn] = ok;
     }
   return m;
 }
-inline ThrustMask thrust_mask_of(const sbmpo::AllOf<ObstacleField, ApproachConstraints>& c, const State& x) noexcept {
-  return thrust_mask_of(c.get<1>(), x);
+inline ThrustMask thrust_mask_of(const sbmpo::AllOf<ObstacleField, ApproachConstraints>& c, const State& x,
+                                 double lookahead_s = 0.0) noexcept {
+  return thrust_mask_of(c.get<1>(), x, lookahead_s);
 }
 template <class C>
-ThrustMask thrust_mask_of(const C&, const State&) noexcept {
+ThrustMask thrust_mask_of(const C&, const State&, double = 0.0) noexcept {
   return ThrustMask{};
 }
 

@@ -8,7 +8,9 @@
 //! The trajectory about to be flown is the closed loop of the tracking law (tracking.hpp) about
 //! the plan, predicted from the current ESTIMATE with the planner's own model (the nominal
 //! dynamics, no dispersion) at the control period (cut at the plan's segment ends), up to
-//! `certify_horizon_s` ahead or the plan's end. It is certified when every predicted state and
+//! `certify_horizon_s` ahead or the plan's end, or until a predicted state ARRIVES (the options'
+//! `arrival`, arrival.hpp: docking, where the mechanism takes over). It is certified when every
+//! predicted state and
 //! every predicted edge (with its control) passes the problem's whole checker: the obstacles
 //! and every approach rule (cone, closing speed, keep-out, plume, passive safety), as the
 //! planner itself checks them. Near a port with a plume rule the tracking law fires only the
@@ -37,6 +39,7 @@
 #include <limits>
 
 #include "sbmpo/spacecraft/dynamics/model.hpp"
+#include "sbmpo/spacecraft/flight/arrival.hpp"
 #include "sbmpo/spacecraft/flight/checks.hpp"
 #include "sbmpo/spacecraft/flight/hazards.hpp"
 #include "sbmpo/spacecraft/flight/plan_view.hpp"
@@ -79,6 +82,9 @@ struct SupervisorOptions {
   double avoid_burn_s[kAvoidBurns] = {10.0, 30.0};  //!< burn durations of the avoidance candidates
   double hold_speed_mps = 0.005;     //!< hold: below this speed, braking ends and station-keeping starts
   int max_prediction_steps = 20000;  //!< bound of one prediction; a longer one is not certified
+  //! Docking: a certification's prediction ends, certified, at the first predicted state inside
+  //! this region (arrival.hpp; off: it goes on to the horizon or the plan's end).
+  ArrivalRegion arrival{};
 };
 
 struct Certificate {
@@ -120,8 +126,11 @@ class SafetySupervisor {
     return certify_against(*checker_, plan, t_s, x);
   }
   //! The same prediction checked against `checker` (a contact-only one, say).
+  //! `to_port_plane`: the prediction also ends, certified, once the centre reaches the port's
+  //! plane (ArrivalRegion::at_port_plane: a committed final approach, guidance.hpp).
   template <class C>
-  Certificate certify_against(const C& checker, const PlanView& plan, double t_s, const State& x) const noexcept {
+  Certificate certify_against(const C& checker, const PlanView& plan, double t_s, const State& x,
+                              bool to_port_plane = false) const noexcept {
     Certificate c;
     c.until_s = t_s;
     if (plan.segments <= 0) {
@@ -135,6 +144,8 @@ class SafetySupervisor {
     double tc = t_s;
     constexpr double kEps = 1e-9;
     for (int steps = 0; tc < t_end - kEps; ++steps) {
+      if (options_.arrival.contains(xs)) break;  // docked: the mechanism takes over
+      if (to_port_plane && options_.arrival.at_port_plane(xs)) break;
       if (steps >= options_.max_prediction_steps) return c;
       const double seg_end = plan.segment_end_s(i);
       double dt = std::min(seg_end, t_end) - tc;
@@ -294,8 +305,11 @@ class SafetySupervisor {
     return controller_.accelerate(q, w, a);
   }
 
-  //! The thrusters the certifying checker's plume rule lets the tracking law fire at x.
-  ThrustMask thrust_mask(const State& x) const noexcept { return thrust_mask_of(*checker_, x); }
+  //! The thrusters the certifying checker's plume rule lets the tracking law fire at x, for two
+  //! control periods ahead (a command is held for one; the second covers its cut pieces).
+  ThrustMask thrust_mask(const State& x) const noexcept {
+    return thrust_mask_of(*checker_, x, 2.0 * std::max(period_s_, 0.0));
+  }
 
   const SupervisorOptions& options() const noexcept { return options_; }
   const SpacecraftModel<NoObstacles, Dynamics>& model() const noexcept { return model_; }
