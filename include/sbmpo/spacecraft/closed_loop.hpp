@@ -31,9 +31,11 @@
 //!  - the truth is recorded and checked once per actuator piece: each row of the executed
 //!    trajectory holds one applied control;
 //!  - the run stops at the end of the plan being flown (a plan whose start is already inside the
-//!    goal ends at once; a fallback is not a plan), or at `max_time_factor` times the nominal
+//!    goal ends at once; a fallback is not a plan; in a docking's committed final approach a
+//!    chaser still closing on the port coasts on to it), or at `max_time_factor` times the nominal
 //!    duration; in a docking (supervisor.arrival enabled, flight/arrival.hpp) also at the first
 //!    truth state inside the arrival region (capture envelope or goal): the mechanism latches;
+//!    or at the first one at the port's plane outside it: a failed capture, counted as contact;
 //!  - success: the true final state is inside the goal tolerance (or, with opt.capture, inside
 //!    the docking port's capture envelope, approach_capture.hpp), and every truth sample passed
 //!    the checker's state check and every truth piece its edge check (edge_collision_free
@@ -167,6 +169,22 @@ template <class P>
 bool plant_ok(const P& p) noexcept {
   if constexpr (has_plant_ok<P>::value) return p.ok();
   else return true;
+}
+
+//! The control a truth piece is judged with: the applied torque; per body axis, the thrust of
+//! the COMMANDED thrusters (the command's sign, |applied| or |commanded| whichever is larger; a
+//! thruster not commanded does not fire), scaled up to the applied force's norm when shorter.
+//! The plume rule then sees which thrusters fire, and the obstacle check's deviation bound a
+//! force no smaller than the applied one.
+inline Control firing_control(const Control& commanded, const Control& applied) noexcept {
+  Control f = applied;
+  for (int k = 0; k < 3; ++k) {
+    const double c = commanded[kThrust + k];
+    f[kThrust + k] = c == 0.0 ? 0.0 : std::copysign(std::fmax(std::fabs(applied[kThrust + k]), std::fabs(c)), c);
+  }
+  const double n = f.segment<3>(kThrust).norm(), na = applied.segment<3>(kThrust).norm();
+  if (n > 0.0 && n < na) f.segment<3>(kThrust) *= na / n;
+  return f;
 }
 
 template <class A, class = void>
@@ -308,10 +326,14 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
     else out.cycle_cpu_s.push_back(cpu);
     mode = c.mode;
     tally(c);
-    if (c.plan_finished || t >= t_cap - kEps) break;
-    double stop = std::min(c.hold_until_s, t_cap);
+    // A docking whose plan has ended short of the port, in the committed final approach and
+    // still closing: it coasts in (no thrust) until it arrives, or the time cap.
+    const bool coast_in = c.plan_finished && opt.supervisor.arrival.committed(est) &&
+                          (opt.supervisor.arrival.goal.position_m - est.segment<3>(kPos)).dot(est.segment<3>(kVel)) > 0.0;
+    if ((c.plan_finished && !coast_in) || t >= t_cap - kEps) break;
+    double stop = std::min(coast_in ? t + 1.0 : c.hold_until_s, t_cap);
     if (!(stop - t > kEps)) stop = t + 1e-6;  // a sliver below the tolerance: step over it
-    const Control uc = c.command_body;
+    const Control uc = coast_in ? Control::Zero() : c.command_body;
     const double dt = stop - t;
     const int n_pieces = std::clamp(actuator.apply(uc, dt, pieces), 1, kMaxActuatorPieces);
     for (int p = 0; p < n_pieces; ++p) {
@@ -327,9 +349,9 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
       if (is_fallback(mode)) out.fallback_time_s += nt - t;
       // The edge is judged with the thrusters that FIRE (the command's per-axis signs), not the
       // applied force: a thrust misalignment tilts a lateral thruster's force a little toward
-      // the port without firing the thruster that exhausts at it (the plume rule).
-      Control firing = ua;
-      firing.segment<3>(kThrust) = uc.segment<3>(kThrust);
+      // the port without firing the thruster that exhausts at it (the plume rule). Its
+      // magnitude is at least the applied force's (the obstacle check's deviation bound).
+      const Control firing = detail::closed_loop::firing_control(uc, ua);
       if (out.collision_free && !edge_ok(truth_checker, x, firing, nx, nt - t)) {
         out.collision_free = false;
         out.first_violation_time_s = t;
@@ -340,8 +362,16 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
       t = nt;
       check_state(x, t);
       if (!detail::closed_loop::plant_ok(plant)) break;
-      if (opt.supervisor.arrival.contains(x)) {
+      if (opt.supervisor.arrival.contains(x) || opt.supervisor.arrival.at_port_plane(x)) {
+        // Contact with the docking mechanism: docked inside the envelope, else a failed capture
+        // (the chaser meets the port outside it: a contact with the target).
         arrived = true;
+        if (!opt.supervisor.arrival.contains(x) && out.collision_free) {
+          out.collision_free = false;
+          out.first_violation_time_s = t;
+          out.obstacle_contact = true;
+          out.rule_violation = false;
+        }
         break;
       }
     }

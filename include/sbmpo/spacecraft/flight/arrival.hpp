@@ -20,7 +20,9 @@ struct ArrivalRegion {
   GoalRegion goal{};        //!< used otherwise
   //! The final approach is COMMITTED within this distance of the port (the goal's position), m
   //! (0: never): there a plan that fails certification is flown on while its prediction keeps
-  //! clear of the hazards (obstacles, keep-out zones) rather than abandoned for a fallback,
+  //! clear of the obstacles (the contact checker's: no margin) up to the port's plane (no
+  //! keep-out zone: an estimate a centimetre
+  //! outside the corridor in the last metre is inside the keep-out sphere) rather than abandoned for a fallback,
   //! because every fallback breaks a rule itself there: a retreat burn exhausts at the port, a
   //! sideways one leaves the corridor, and coasting cannot stop (guidance.hpp).
   double commit_range_m = 0.0;
@@ -30,11 +32,14 @@ struct ArrivalRegion {
     if (!enabled || !x.allFinite()) return false;
     return capture.enabled ? capture.contains(x) : goal.contains(x);
   }
-  //! The centre has reached the port's plane (within the goal's position tolerance of it, or
-  //! beyond): where a committed approach's hazard prediction ends (guidance.hpp).
+  //! Within kMechanismReach_m of the port, the centre has reached the port's plane (within the
+  //! goal's position tolerance of it, or beyond): contact with the mechanism. Where a committed
+  //! approach's hazard prediction ends (guidance.hpp) and a run ends (closed_loop.hpp).
+  static constexpr double kMechanismReach_m = 1.0;
   bool at_port_plane(const State& x) const noexcept {
     if (!enabled || !x.allFinite() || !(axis.norm() > 0.0)) return false;
-    return (x.segment<3>(kPos) - goal.position_m).dot(axis) <= goal.tolerance.position_m;
+    const Eigen::Vector3d rel = x.segment<3>(kPos) - goal.position_m;
+    return rel.norm() <= kMechanismReach_m && rel.dot(axis) <= goal.tolerance.position_m;
   }
   bool committed(const State& x) const noexcept {
     return enabled && commit_range_m > 0.0 && x.allFinite() &&

@@ -16,7 +16,7 @@
 //!     certified plan, enter the fallback the supervisor chooses (coast, avoid, hold). A replan
 //!     that fails therefore never leaves the vehicle flying a plan the checker rejected while
 //!     a verified fallback exists (except in a committed final approach, supervisor.arrival:
-//!     there the plan is flown on while its prediction keeps clear of the hazards); when none does (every candidate predicted to break the
+//!     there the plan is flown on while its prediction keeps clear of the obstacles, to the port's plane); when none does (every candidate predicted to break the
 //!     hazards within abort_horizon_s), a rejected plan whose prediction is still contact-free
 //!     (the optional `contact` checker: no margin) is flown on, flagged flying_uncertified,
 //!     rather than a fallback predicted to touch something.
@@ -79,7 +79,7 @@ struct CycleReport {
   bool saturated = false;                  //!< the tracking law clipped an axis
   bool certification_failed = false;       //!< the plan flown until now was not certified
   //! ... and is flown on, the final approach being committed (arrival.hpp, commit_range_m):
-  //! its prediction keeps clear of the hazards.
+  //! its prediction keeps clear of the obstacles to the port's plane.
   bool committed = false;
   //! ... and is flown on all the same: no fallback could be verified and the plan's prediction
   //! is contact-free (the `contact` checker) over the certification horizon.
@@ -96,6 +96,7 @@ class Guidance {
   using ReplannerT = Replanner<Checker, Dynamics>;
   using ResultType = typename ReplannerT::ResultType;
   using Hazards = decltype(hazards_of(std::declval<const Checker&>()));
+  using ObstacleOnly = decltype(obstacle_hazards_of(std::declval<const Checker&>()));
   using Supervisor = SafetySupervisor<Checker, Hazards, Dynamics>;
 
   //! `replanner`'s facade must be configured (its model gives the dynamics). `vehicle` is the
@@ -111,7 +112,7 @@ class Guidance {
   Guidance(ReplannerT& replanner, const GuidanceOptions& options, const SpacecraftParams& vehicle,
            const Checker* certify = nullptr, const Checker* contact = nullptr) noexcept
       : rp_(&replanner), opt_(options), certify_(certify != nullptr ? certify : &model().checker()),
-        contact_(contact), hazards_(hazards_of(*certify_)),
+        contact_(contact), hazards_(hazards_of(*certify_)), obstacles_(obstacle_hazards_of(contact != nullptr ? *contact : *certify_)),
         supervisor_(vehicle, model().options(), model().dynamics(), *certify_, hazards_,
                     TrackingController(vehicle, tracking_gains(vehicle, period_s(), options.tracking)), period_s(),
                     options.supervisor) {}
@@ -156,8 +157,8 @@ class Guidance {
           if (adopted) schedule_after(t_s);
         }
         if (!adopted && opt_.supervisor.arrival.committed(estimate) &&
-            supervisor_.certify_against(hazards_, adopted_plan_view(*rp_), t_s, estimate, true).ok) {
-          // The committed final approach (arrival.hpp): flown on while clear of the hazards.
+            supervisor_.certify_against(obstacles_, adopted_plan_view(*rp_), t_s, estimate, true).ok) {
+          // The committed final approach (arrival.hpp): flown on while clear of the obstacles.
           rep.flying_uncertified = true;
           rep.committed = true;
         } else if (!adopted) {
@@ -305,6 +306,7 @@ class Guidance {
   const Checker* certify_;
   const Checker* contact_;
   Hazards hazards_;
+  ObstacleOnly obstacles_;  // a committed final approach's hazards: the contact checker's obstacles (arrival.hpp)
   Supervisor supervisor_;
   FlightMode mode_ = FlightMode::Nominal;
   FallbackChoice fallback_{};

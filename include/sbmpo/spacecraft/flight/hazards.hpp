@@ -133,6 +133,18 @@ CheckerHazards<C> hazards_of(const C& c) noexcept {
   return CheckerHazards<C>(&c);
 }
 
+//! The obstacles alone (no keep-out zone) of the CLI's environment; any other checker: its
+//! hazards_of. What a committed final approach must not touch (guidance.hpp, arrival.hpp): a
+//! centimetre outside the corridor in the last metre is inside the keep-out sphere, but the
+//! target's body is the hazard there.
+inline ObstacleHazards obstacle_hazards_of(const sbmpo::AllOf<ObstacleField, ApproachConstraints>& c) noexcept {
+  return ObstacleHazards(&c.get<0>(), nullptr);
+}
+template <class C>
+auto obstacle_hazards_of(const C& c) noexcept {
+  return hazards_of(c);
+}
+
 //! The unit axis of the docking port (out of the port, T) when the checker has approach rules
 //! with a port, else zero.
 inline Eigen::Vector3d approach_axis_of(const sbmpo::AllOf<ObstacleField, ApproachConstraints>& c) noexcept {
@@ -146,11 +158,14 @@ Eigen::Vector3d approach_axis_of(const C&) noexcept {
   return Eigen::Vector3d::Zero();
 }
 
-//! The thrusters the checker's plume rule lets fire at the pose of `x` and over the next
+//! The thrusters the checker's plume and closing-speed rules let fire at the pose of `x` and over the next
 //! `lookahead_s` seconds of straight flight at its velocity (a command is held that long, and
 //! the rule applies from the first instant inside the plume range): those whose exhaust keeps
 //! the rule's angle (plus the planner's plume margin) from the direction to the port at both
-//! ends; every one for a checker without the rule or out of its range.
+//! ends, and, within the plume range (+1 m) when closing faster than half the closing-speed
+//! floor or within 4 mm/s of the limit, none whose force pushes toward the port (the tracking
+//! law cannot brake there, so every push would be kept: the final approach coasts in); every
+//! one for a checker without the rules or out of range.
 inline ThrustMask thrust_mask_of(const ApproachConstraints& a, const State& x, double lookahead_s = 0.0) noexcept {
   ThrustMask m;
   if (!a.enabled() || !a.rules().plume.enabled) return m;
@@ -165,17 +180,28 @@ inline ThrustMask thrust_mask_of(const ApproachConstraints& a, const State& x, d
                          (ahead - ru.port_position_m).norm() <= ru.plume.range_m + 1.0;
   const Eigen::Matrix3d R = rotation_matrix(Quat(q));
   const double keep = ru.plume.half_angle_rad + a.options().plume_margin_rad;
+  // No push toward the port in the plume range once closing at half the closing-speed floor:
+  // the final approach coasts in (the braking thrusters are off, so any push would be kept).
+  const Eigen::Vector3d rel = ru.port_position_m - r;
+  const Eigen::Vector3d to_port = rel.norm() > 1e-9 ? Eigen::Vector3d(rel.normalized()) : Eigen::Vector3d(-ru.port_axis);
+  const double closing_mps = x.segment<3>(kVel).dot(to_port);
+  const double floor_mps = ru.closing_speed.enabled ? ru.closing_speed.floor_mps : 0.0;
+  const bool closing_near_limit = near_port && (closing_mps > 0.5 * floor_mps ||
+                                                a.closing_speed_margin_mps(r, x.segment<3>(kVel)) < 0.004);
   for (int k = 0; k < 3; ++k)
     for (int sgn = 0; sgn < 2; ++sgn) {
       Eigen::Vector3d u = Eigen::Vector3d::Zero();
       u[k] = sgn == 0 ? 1.0 : -1.0;  // any thrust above the firing threshold: its exhaust direction
       bool ok = a.plume_margin_rad(r, q, u) >= a.options().plume_margin_rad &&
                 a.plume_margin_rad(ahead, q, u) >= a.options().plume_margin_rad;
+      const Eigen::Vector3d exhaust = -(sgn == 0 ? 1.0 : -1.0) * R.col(k);
       if (ok && near_port) {
-        const Eigen::Vector3d exhaust = -(sgn == 0 ? 1.0 : -1.0) * R.col(k);
         const Eigen::Vector3d back = -ru.port_axis;
         ok = std::atan2(exhaust.cross(back).norm(), exhaust.dot(back)) >= keep;
       }
+      // The closing-speed governor: no thruster whose force (against its exhaust) pushes toward
+      // the port fires (above).
+      if (ok && closing_near_limit && (-exhaust).dot(to_port) > 0.5) ok = false;
       m.allowed[k][sgn] = ok;
     }
   return m;
