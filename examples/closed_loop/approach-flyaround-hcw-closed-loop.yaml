@@ -34,7 +34,7 @@ closed_loop:                              # sbmpo-plan THIS.yaml --closed-loop -
   thrust_reserve: 0.1                     # replans plan with 90 % of the thrust: feedback authority
   abort_horizon_s: 600                    # fallbacks (coast, avoidance burn) verified clear this long
   certify_clearance_fraction: 0.5         # certify keeping half of planner.clearance_m
-  approach_margin: 0.1                    # plans keep 10 % inside every approach rule (dispersion headroom)
+  approach_margin: 0.2                    # plans keep 20 % inside every approach rule (dispersion headroom)
   dispersions:                            # 1-sigma, Gaussian, independent per axis
     start_position_m: 1.0
     start_velocity_mps: 0.005

@@ -328,8 +328,10 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
     tally(c);
     // A docking whose plan has ended short of the port, in the committed final approach and
     // still closing: it coasts in (no thrust) until it arrives, or the time cap.
+    // (Closing: the estimated velocity along the port's axis, not the estimated position, which
+    // may lie a few centimetres past the port.)
     const bool coast_in = c.plan_finished && opt.supervisor.arrival.committed(est) &&
-                          (opt.supervisor.arrival.goal.position_m - est.segment<3>(kPos)).dot(est.segment<3>(kVel)) > 0.0;
+                          -est.segment<3>(kVel).dot(opt.supervisor.arrival.axis) > 0.0;
     if ((c.plan_finished && !coast_in) || t >= t_cap - kEps) break;
     double stop = std::min(coast_in ? t + 1.0 : c.hold_until_s, t_cap);
     if (!(stop - t > kEps)) stop = t + 1e-6;  // a sliver below the tolerance: step over it
