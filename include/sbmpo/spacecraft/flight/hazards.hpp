@@ -1,12 +1,14 @@
 #pragma once
 //! @file hazards.hpp
-//! What a fallback must stay clear of: the obstacles and the keep-out zones, and nothing else
-//! (a passive coast that leaves the approach corridor, or closes faster than the approach's
-//! speed rule, is still safe: those rules shape a nominal approach, not an abort).
+//! What a fallback must stay clear of: the obstacles, the keep-out zones and, with a cone rule,
+//! the cone's range ball outside the corridor (the ball is entered only through the corridor's
+//! mouth: outside the corridor it is a keep-out zone), and nothing else (a coast that closes
+//! faster than the approach's speed rule is still safe: that rule shapes a nominal approach,
+//! not an abort).
 //!
 //! `hazards_of(checker)` gives the hazard checker of a problem's whole checker:
 //!  - sbmpo::AllOf<ObstacleField, ApproachConstraints> (the CLI's environment): the obstacles
-//!    with their planning margin (clearance_m) and the keep-out sphere outside the corridor
+//!    with their planning margin (clearance_m) and the keep-out zones and the cone's range ball outside the corridor
 //!    with the approach's distance margin (ApproachCheckOptions::distance_margin_m);
 //!  - any other checker: that checker itself (all of its rules are hazards).
 //! The result refers to the checker (pointers): keep the checker alive and in place.
@@ -30,8 +32,8 @@
 
 namespace sbmpo::spacecraft {
 
-//! The keep-out zones of a set of approach rules as a hazard: signed distance >= the
-//! distance margin outside the corridor (approach.hpp), at states and along edges. An edge is
+//! The keep-out zones of a set of approach rules, and the cone's range ball, as a hazard: signed
+//! distance >= the distance margin outside the corridor (approach.hpp), at states and along edges. An edge is
 //! checked on its chord with the sag allowance |v_b - v_a| dt / 8 (the largest distance of a
 //! constant-acceleration arc from its chord); no zone, or rules off: everything is clear.
 class KeepOutHazard {
@@ -49,6 +51,13 @@ class KeepOutHazard {
     if (rules_->in_corridor(a) && rules_->in_corridor(b)) return true;
     const Eigen::Vector3d ab = b - a;
     const double sag = (to.segment<3>(kVel) - from.segment<3>(kVel)).norm() * std::fabs(dt_s) / 8.0;
+    if (ball_active()) {  // the cone's range ball, as a sphere about the port (chord's closest point)
+      const Eigen::Vector3d c = rules_->rules().port_position_m;
+      const double L2 = ab.squaredNorm();
+      const double s = L2 > 0.0 ? std::fmin(1.0, std::fmax(0.0, (c - a).dot(ab) / L2)) : 0.0;
+      const Eigen::Vector3d p = a + s * ab;
+      if (!rules_->in_corridor(p) && (p - c).norm() - rules_->rules().cone.range_m - sag < margin_m()) return false;
+    }
     for (int i = 0; i < rules_->num_zones(); ++i) {
       const auto& z = rules_->zone(i);
       if (z.kind == KeepOutZone::Kind::Sphere) {  // the chord's point closest to the centre
@@ -69,15 +78,25 @@ class KeepOutHazard {
     }
     return true;
   }
-  //! The least signed distance to a keep-out zone (m), +inf inside the corridor or without zones.
+  //! The least signed distance to a keep-out zone or to the cone's range ball (m), +inf inside
+  //! the corridor or without zones and cone.
   double min_clearance(const State& x) const noexcept {
     if (!active()) return std::numeric_limits<double>::infinity();
-    return rules_->keep_out_margin_m(x.segment<3>(kPos));
+    const Eigen::Vector3d r = x.segment<3>(kPos);
+    double m = rules_->num_zones() > 0 ? rules_->keep_out_margin_m(r) : std::numeric_limits<double>::infinity();
+    if (ball_active() && !rules_->in_corridor(r))
+      m = std::fmin(m, (r - rules_->rules().port_position_m).norm() - rules_->rules().cone.range_m);
+    return m;
   }
 
  private:
   bool active() const noexcept {
-    return rules_ != nullptr && rules_->enabled() && rules_->num_zones() > 0;
+    return rules_ != nullptr && rules_->enabled() && (rules_->num_zones() > 0 || ball_active());
+  }
+  //! The cone rule makes the ball of range_m about the port a keep-out zone outside the
+  //! corridor (it is entered only through the mouth): a fallback must not cut across it either.
+  bool ball_active() const noexcept {
+    return rules_ != nullptr && rules_->enabled() && rules_->rules().cone.enabled;
   }
   double margin_m() const noexcept { return rules_->options().distance_margin_m; }
   const ApproachConstraints* rules_ = nullptr;
