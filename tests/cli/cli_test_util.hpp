@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <filesystem>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -68,25 +69,30 @@ inline bool no_temporaries(const std::string& dir) {
   return true;
 }
 
-//! A fresh directory under /tmp, removed (with its files) at destruction.
+//! A fresh directory under /tmp, removed (with everything under it) at destruction.
 struct ScratchDir {
   std::string path;
-  ScratchDir() {
-    char templ[] = "/tmp/sbmpo-cli-test.XXXXXX";
-    path = ::mkdtemp(templ);
+  explicit ScratchDir(const char* prefix = "sbmpo-cli-test") {
+    std::string templ = std::string("/tmp/") + prefix + ".XXXXXX";
+    path = ::mkdtemp(templ.data());
   }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
   ~ScratchDir() {
-    for (const std::string& n : list_dir(path)) {
-      const std::string p = path + "/" + n;
-      if (::unlink(p.c_str()) != 0) {
-        for (const std::string& m : list_dir(p)) ::unlink((p + "/" + m).c_str());
-        ::rmdir(p.c_str());
-      }
-    }
-    ::rmdir(path.c_str());
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
   }
   std::string file(const std::string& name) const { return path + "/" + name; }
+  std::filesystem::path dir() const { return path; }
 };
+
+//! The comma-separated fields of one CSV line (no quoting: the campaign tables have none).
+inline std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
+  return out;
+}
 
 //! Run sbmpo-plan with `args` in working directory `cwd`; stdout/stderr captured.
 inline RunResult run_plan_exe(const std::vector<std::string>& args, const std::string& cwd) {

@@ -215,3 +215,44 @@ TEST(GaussMarkov, WhiteWithoutBiasIsTheDefaultNavigationBitForBit) {
     }
   }
 }
+
+// Range scaling: the position and velocity errors (process and bias) are k(rho) times the
+// unscaled ones, k = min(1, max(floor, rho / reference)) at the true range rho; the attitude and
+// rate errors are not scaled; the draws are the same as without scaling (the same seed gives the
+// unscaled error times k, exactly).
+TEST(GaussMarkov, RangeScaledErrors) {
+  sim::NavigationOptions o = nav(60.0, true);
+  o.range_reference_m = 30.0;
+  o.range_floor = 0.1;
+  EXPECT_EQ(o.range_scale(60.0), 1.0);
+  EXPECT_EQ(o.range_scale(30.0), 1.0);
+  EXPECT_DOUBLE_EQ(o.range_scale(15.0), 0.5);
+  EXPECT_DOUBLE_EQ(o.range_scale(1.0), 0.1);
+  EXPECT_DOUBLE_EQ(o.range_scale(0.0), 0.1);
+  EXPECT_EQ(nav(60.0, true).range_scale(1.0), 1.0);  // off by default
+  for (const double rho : {200.0, 30.0, 12.0, 2.0, 0.5}) {
+    SCOPED_TRACE(rho);
+    sim::GaussMarkovNavigation scaled(o, 41), plain(nav(60.0, true), 41);
+    sc::State truth = rest();
+    truth.segment<3>(sc::kPos) = Eigen::Vector3d(0.0, rho, 0.0);
+    const double k = std::fmin(1.0, std::fmax(0.1, rho / 30.0));
+    for (int step = 0; step < 5; ++step) {
+      const sc::State es = scaled.estimate(truth, 10.0 * step), ep = plain.estimate(truth, 10.0 * step);
+      const sim::NavigationError& e = scaled.error();
+      const sim::NavigationError& p = plain.error();
+      EXPECT_LT((e.head<6>() - k * p.head<6>()).norm(), 1e-15 * (1.0 + p.head<6>().norm()));
+      EXPECT_EQ(e.tail<6>(), p.tail<6>());
+      EXPECT_LT((es.segment<3>(sc::kPos) - truth.segment<3>(sc::kPos) - e.segment<3>(0)).norm(), 1e-12);
+      EXPECT_EQ(es.segment<4>(sc::kQuat), ep.segment<4>(sc::kQuat));
+      EXPECT_NE(p.segment<3>(0).norm(), 0.0);
+    }
+  }
+  // Settings.
+  o.range_floor = 1.5;
+  EXPECT_STREQ(o.validate(), "closed_loop.dispersions.navigation_range_floor");
+  o.range_floor = 0.1;
+  o.range_reference_m = -1.0;
+  EXPECT_STREQ(o.validate(), "closed_loop.dispersions.navigation_range_reference_m");
+  o.range_reference_m = 30.0;
+  EXPECT_EQ(o.validate(), nullptr);
+}

@@ -80,7 +80,9 @@ inline Json campaign_json(const CampaignInfo& info, const ClosedLoopSettings& cl
                       {"thrust_misalignment_deg", d.thrust_misalignment_deg},
                       {"torque_scale", d.torque_scale},
                       {"navigation_correlation_s", d.navigation_correlation_s},
-                      {"navigation_bias", d.navigation_bias}};
+                      {"navigation_bias", d.navigation_bias},
+                      {"navigation_range_reference_m", d.navigation_range_reference_m},
+                      {"navigation_range_floor", d.navigation_range_floor}};
   j["success_rate"] = sum.success_rate();
   j["successes"] = sum.successes;
   j["failures"] = sum.runs - sum.successes;

@@ -63,6 +63,11 @@ struct ClosedLoopSettings {
     //! control step (the default).
     double navigation_correlation_s = 0.0;
     bool navigation_bias = false;  //!< plus a constant bias per run, of the same sigmas
+    //! Range-scaled navigation (spacecraft/sim/navigation.hpp): the position and velocity
+    //! errors are the sigmas above at and beyond this range, m, and shrink in proportion to the
+    //! true range inside it, down to navigation_range_floor of them; 0: not scaled (the default).
+    double navigation_range_reference_m = 0.0;
+    double navigation_range_floor = 0.1;  //!< in [0, 1]
   } dispersions;
   //! closed_loop.truth: the world the runs fly in (spacecraft/sim/truth.hpp). The planner plans
   //! with the scenario's dynamics whatever the truth.

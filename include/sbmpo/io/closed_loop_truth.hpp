@@ -57,6 +57,8 @@ inline TruthModels truth_models(const ClosedLoopSettings& cl, const spacecraft::
   m.navigation.angular_velocity_radps = s.angular_velocity_radps;
   m.navigation.set_correlation_s(cl.dispersions.navigation_correlation_s);
   m.navigation.bias = cl.dispersions.navigation_bias;
+  m.navigation.range_reference_m = cl.dispersions.navigation_range_reference_m;
+  m.navigation.range_floor = cl.dispersions.navigation_range_floor;
 
   const bool orbital = problem.dynamics.model == spacecraft::DynamicsChoice::Model::Hcw;
   if (const char* k = m.truth.validate(orbital, problem.dynamics.mean_motion_radps)) {

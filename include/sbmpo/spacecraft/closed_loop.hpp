@@ -364,11 +364,12 @@ RunOutcome simulate_run(Replanner<Checker, Dynamics>& replanner,
       t = nt;
       check_state(x, t);
       if (!detail::closed_loop::plant_ok(plant)) break;
-      if (opt.supervisor.arrival.contains(x) || opt.supervisor.arrival.at_port_plane(x)) {
+      const bool docked = opt.supervisor.arrival.contains(x);
+      if (docked || opt.supervisor.arrival.at_port_plane(x)) {
         // Contact with the docking mechanism: docked inside the envelope, else a failed capture
         // (the chaser meets the port outside it: a contact with the target).
         arrived = true;
-        if (!opt.supervisor.arrival.contains(x) && out.collision_free) {
+        if (!docked && out.collision_free) {
           out.collision_free = false;
           out.first_violation_time_s = t;
           out.obstacle_contact = true;

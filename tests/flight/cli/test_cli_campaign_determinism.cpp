@@ -36,24 +36,12 @@ std::string scenario_text() {
 }
 const char* const kName = "paper-cluttered-hcw-closed-loop";
 
-struct Scratch {
-  fs::path dir;
-  Scratch() {
-    char templ[] = "/tmp/sbmpo-determinism.XXXXXX";
-    dir = ::mkdtemp(templ);
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
+//! A scratch directory under /tmp, removed at the end of the test.
+struct Scratch : clitest::ScratchDir {
+  Scratch() : clitest::ScratchDir("sbmpo-determinism") {}
 };
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
-  return out;
-}
+using clitest::split_csv;
 
 //! runs.csv as {run -> row without the clock columns}.
 std::map<std::string, std::string> runs_table(const fs::path& file) {
@@ -62,10 +50,10 @@ std::map<std::string, std::string> runs_table(const fs::path& file) {
   std::istringstream in(slurp(file.string()));
   std::string header;
   std::getline(in, header);
-  const std::vector<std::string> names = split(header);
+  const std::vector<std::string> names = split_csv(header);
   std::map<std::string, std::string> rows;
   for (std::string line; std::getline(in, line);) {
-    const std::vector<std::string> f = split(line);
+    const std::vector<std::string> f = split_csv(line);
     std::string kept;
     for (std::size_t i = 0; i < f.size() && i < names.size(); ++i)
       if (!clock.count(names[i])) kept += names[i] + "=" + f[i] + ";";
@@ -96,9 +84,9 @@ TEST(CliCampaignDeterminism, JobsAndShardsGiveTheSameCampaign) {
   Scratch s;
   const std::string text = scenario_text();
   ASSERT_FALSE(text.empty()) << "the shipped example has runs: 100 and a replan_budget_expansions line";
-  spit((s.dir / "det.yaml").string(), text);
+  spit((s.dir() / "det.yaml").string(), text);
   const std::string base = kName;
-  const std::string dir = s.dir.string();
+  const std::string dir = s.dir().string();
   const auto one = run_plan_exe({"det.yaml", "--closed-loop", "--out", "j1", "--jobs", "1", "--quiet"}, dir);
   ASSERT_TRUE(one.code == 0 || one.code == 1) << one.err;
   const auto eight = run_plan_exe({"det.yaml", "--closed-loop", "--out", "j8", "--jobs", "8", "--quiet"}, dir);
@@ -108,24 +96,24 @@ TEST(CliCampaignDeterminism, JobsAndShardsGiveTheSameCampaign) {
   ASSERT_TRUE(sh0.code == 0 || sh0.code == 1) << sh0.err;
   ASSERT_TRUE(sh1.code == 0 || sh1.code == 1) << sh1.err;
 
-  const nlohmann::json j1 = nlohmann::json::parse(slurp((s.dir / ("j1/" + base + ".closed_loop.json")).string()));
+  const nlohmann::json j1 = nlohmann::json::parse(slurp((s.dir() / ("j1/" + base + ".closed_loop.json")).string()));
   EXPECT_EQ(j1["replan_budget"], "expansions");
   EXPECT_GT(j1["replans_total"].get<int>(), 20) << "the runs replan";
 
   // Every executed run, byte for byte.
-  const auto f1 = run_files(s.dir / "j1"), f8 = run_files(s.dir / "j8");
-  auto fs01 = run_files(s.dir / "s0");
-  const auto fs1 = run_files(s.dir / "s1");
+  const auto f1 = run_files(s.dir() / "j1"), f8 = run_files(s.dir() / "j8");
+  auto fs01 = run_files(s.dir() / "s0");
+  const auto fs1 = run_files(s.dir() / "s1");
   fs01.insert(fs1.begin(), fs1.end());
   ASSERT_EQ(f1.size(), 6u);
   EXPECT_TRUE(f1 == f8) << "--jobs 1 and --jobs 8 flew different runs";
   EXPECT_TRUE(f1 == fs01) << "the shards flew different runs";
   // The runs table and the summary, clock measurements aside.
-  const auto t1 = runs_table(s.dir / ("j1/" + base + ".runs.csv"));
-  auto ts = runs_table(s.dir / ("s0/" + base + ".runs.csv"));
-  const auto ts1 = runs_table(s.dir / ("s1/" + base + ".runs.csv"));
+  const auto t1 = runs_table(s.dir() / ("j1/" + base + ".runs.csv"));
+  auto ts = runs_table(s.dir() / ("s0/" + base + ".runs.csv"));
+  const auto ts1 = runs_table(s.dir() / ("s1/" + base + ".runs.csv"));
   ts.insert(ts1.begin(), ts1.end());
-  EXPECT_EQ(t1, runs_table(s.dir / ("j8/" + base + ".runs.csv")));
+  EXPECT_EQ(t1, runs_table(s.dir() / ("j8/" + base + ".runs.csv")));
   EXPECT_EQ(t1, ts);
-  EXPECT_EQ(summary(s.dir / ("j1/" + base + ".closed_loop.json")), summary(s.dir / ("j8/" + base + ".closed_loop.json")));
+  EXPECT_EQ(summary(s.dir() / ("j1/" + base + ".closed_loop.json")), summary(s.dir() / ("j8/" + base + ".closed_loop.json")));
 }

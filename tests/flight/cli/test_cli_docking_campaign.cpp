@@ -21,24 +21,12 @@ using clitest::spit;
 
 namespace {
 
-struct Scratch {
-  fs::path dir;
-  Scratch() {
-    char templ[] = "/tmp/sbmpo-docking.XXXXXX";
-    dir = ::mkdtemp(templ);
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
+//! A scratch directory under /tmp, removed at the end of the test.
+struct Scratch : clitest::ScratchDir {
+  Scratch() : clitest::ScratchDir("sbmpo-docking") {}
 };
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
-  return out;
-}
+using clitest::split_csv;
 
 void expect_docks(const std::string& stem, int runs, double nominal_s) {
   SCOPED_TRACE(stem);
@@ -47,20 +35,20 @@ void expect_docks(const std::string& stem, int runs, double nominal_s) {
   const auto at = y.find("  runs: 100");
   ASSERT_NE(at, std::string::npos);
   y.replace(at, 11, "  runs: " + std::to_string(runs));
-  const fs::path scenario = s.dir / (stem + ".yaml");
+  const fs::path scenario = s.dir() / (stem + ".yaml");
   spit(scenario.string(), y);
-  const auto r = run_plan_exe({scenario.string(), "--closed-loop", "--out", (s.dir / "out").string(), "--jobs", "2", "--quiet"},
-                              s.dir.string());
+  const auto r = run_plan_exe({scenario.string(), "--closed-loop", "--out", (s.dir() / "out").string(), "--jobs", "2", "--quiet"},
+                              s.dir().string());
   ASSERT_EQ(r.code, 0) << r.err;
-  const nlohmann::json j = nlohmann::json::parse(slurp((s.dir / "out" / (stem + ".closed_loop.json")).string()));
+  const nlohmann::json j = nlohmann::json::parse(slurp((s.dir() / "out" / (stem + ".closed_loop.json")).string()));
   EXPECT_EQ(j.at("successes").get<int>(), runs);
   EXPECT_EQ(j.at("collisions").get<int>(), 0);
   EXPECT_EQ(j.at("rule_violations").get<int>(), 0);
   // Each run ends at the port: inside twice the nominal plan's duration (the cap is 4x).
-  std::istringstream in(slurp((s.dir / "out" / (stem + ".runs.csv")).string()));
+  std::istringstream in(slurp((s.dir() / "out" / (stem + ".runs.csv")).string()));
   std::string header;
   std::getline(in, header);
-  const std::vector<std::string> names = split(header);
+  const std::vector<std::string> names = split_csv(header);
   std::size_t dur = names.size(), goal = names.size();
   for (std::size_t i = 0; i < names.size(); ++i) {
     if (names[i] == "duration_s") dur = i;
@@ -70,7 +58,7 @@ void expect_docks(const std::string& stem, int runs, double nominal_s) {
   ASSERT_LT(goal, names.size());
   int rows = 0;
   for (std::string line; std::getline(in, line); ++rows) {
-    const std::vector<std::string> f = split(line);
+    const std::vector<std::string> f = split_csv(line);
     EXPECT_EQ(f.at(goal), "1") << line;
     EXPECT_LT(std::stod(f.at(dur)), 2.0 * nominal_s) << line;
   }

@@ -23,17 +23,9 @@ using clitest::spit;
 
 namespace {
 
-struct Scratch {
-  fs::path dir;
-  Scratch() {
-    char templ[] = "/tmp/sbmpo-truthwire.XXXXXX";
-    dir = ::mkdtemp(templ);
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  std::string file(const std::string& n) const { return (dir / n).string(); }
+//! A scratch directory under /tmp, removed at the end of the test.
+struct Scratch : clitest::ScratchDir {
+  Scratch() : clitest::ScratchDir("sbmpo-truthwire") {}
 };
 
 const char* const kTwoBodyName = "paper-cluttered-hcw-closed-loop-two-body";
@@ -69,7 +61,7 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
 int run0(const Scratch& d, const std::string& yaml, const std::string& out) {
   const std::string f = out + ".yaml";
   spit(d.file(f), yaml);
-  const auto r = run_plan_exe({f, "--closed-loop", "--out", out, "--run", "0", "--quiet"}, d.dir.string());
+  const auto r = run_plan_exe({f, "--closed-loop", "--out", out, "--run", "0", "--quiet"}, d.path);
   EXPECT_EQ(r.err, "") << out;
   return r.code;
 }
@@ -169,6 +161,12 @@ TEST(CliTruth, BadTruthKeysAreOneLineErrorsNamingTheKey) {
       {with_line(tb, "navigation_correlation_s:", "    navigation_correlation_s: -60"),
        "closed_loop.dispersions.navigation_correlation_s"},
       {with_line(tb, "navigation_bias:", "    navigation_bias: 3"), "closed_loop.dispersions.navigation_bias"},
+      {with_line(tb, "navigation_bias:", "    navigation_bias: true\n    navigation_range_reference_m: -5"),
+       "closed_loop.dispersions.navigation_range_reference_m"},
+      {with_line(tb, "navigation_bias:", "    navigation_bias: true\n    navigation_range_reference_m: 30\n    navigation_range_floor: 2"),
+       "closed_loop.dispersions.navigation_range_floor"},
+      {with_line(tb, "navigation_bias:", "    navigation_bias: true\n    navigation_range_floor: 0.2"),
+       "closed_loop.dispersions.navigation_range_floor"},
       {free_space, "closed_loop.truth.model"},
   };
   int i = 0;
@@ -176,10 +174,10 @@ TEST(CliTruth, BadTruthKeysAreOneLineErrorsNamingTheKey) {
     ASSERT_FALSE(c.yaml.empty()) << c.key;
     const std::string f = "bad" + std::to_string(i++) + ".yaml";
     spit(d.file(f), c.yaml);
-    const auto r = run_plan_exe({f, "--closed-loop", "--out", "o", "--run", "0", "--quiet"}, d.dir.string());
+    const auto r = run_plan_exe({f, "--closed-loop", "--out", "o", "--run", "0", "--quiet"}, d.path);
     EXPECT_EQ(r.code, 2) << c.key << ": " << r.err;
     EXPECT_NE(r.err.find(c.key), std::string::npos) << c.key << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
   }
-  EXPECT_FALSE(fs::exists(d.dir / "o")) << "nothing written for bad input";
+  EXPECT_FALSE(fs::exists(d.dir() / "o")) << "nothing written for bad input";
 }

@@ -658,7 +658,7 @@ inline ClosedLoopSettings read_closed_loop(const Reader& rd, const Item& it) {
                       "navigation_velocity_mps", "navigation_attitude_deg",
                       "navigation_angular_velocity_deg_s", "thrust_scale",
                       "thrust_misalignment_deg", "torque_scale", "navigation_correlation_s",
-                      "navigation_bias"});
+                      "navigation_bias", "navigation_range_reference_m", "navigation_range_floor"});
     for (const Key& k : keys)
       if (const Item v = rd.child(d, k.name); Reader::present(v)) *k.field = rd.non_negative(v);
   }

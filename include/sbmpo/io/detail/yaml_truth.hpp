@@ -5,7 +5,8 @@
 //!                 inclination_deg: [0, 180], tolerance: [1e-14, 1e-4]}
 //!   thrusters:   {min_impulse_Ns: >= 0 (0 = throttle), policy: round | accumulate | drop,
 //!                 noise: [0, 0.5]}
-//!   dispersions: navigation_correlation_s (>= 0 s, 0 = white) and navigation_bias (bool)
+//!   dispersions: navigation_correlation_s (>= 0 s, 0 = white), navigation_bias (bool),
+//!                navigation_range_reference_m (>= 0 m, 0 = off), navigation_range_floor ([0, 1])
 //! Every failure is one ScenarioError naming the key path. Written against yaml_reader.hpp's
 //! Reader and Item (template parameters, so this file needs only their names at instantiation).
 
@@ -26,7 +27,7 @@ double number_in(const Reader& rd, const Item& it, double lo, double hi, bool hi
   return v;
 }
 
-//! closed_loop.truth, closed_loop.thrusters and the two navigation keys of
+//! closed_loop.truth, closed_loop.thrusters and the four navigation keys of
 //! closed_loop.dispersions (file comment) of the closed_loop mapping `cl` into `c`.
 template <class Reader, class Item>
 void read_closed_loop_truth(const Reader& rd, const Item& cl, ClosedLoopSettings& c) {
@@ -55,6 +56,13 @@ void read_closed_loop_truth(const Reader& rd, const Item& cl, ClosedLoopSettings
     if (const Item k = rd.child(d, "navigation_correlation_s"); Reader::present(k))
       c.dispersions.navigation_correlation_s = number_in(rd, k, 0.0, 1e7);
     if (const Item k = rd.child(d, "navigation_bias"); Reader::present(k)) c.dispersions.navigation_bias = rd.boolean(k);
+    if (const Item k = rd.child(d, "navigation_range_reference_m"); Reader::present(k))
+      c.dispersions.navigation_range_reference_m = number_in(rd, k, 0.0, 1e9);
+    if (const Item k = rd.child(d, "navigation_range_floor"); Reader::present(k)) {
+      c.dispersions.navigation_range_floor = number_in(rd, k, 0.0, 1.0);
+      if (!(c.dispersions.navigation_range_reference_m > 0.0))
+        rd.fail(k.path, "applies only with closed_loop.dispersions.navigation_range_reference_m > 0");
+    }
   }
 }
 

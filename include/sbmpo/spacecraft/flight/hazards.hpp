@@ -51,19 +51,15 @@ class KeepOutHazard {
     if (rules_->in_corridor(a) && rules_->in_corridor(b)) return true;
     const Eigen::Vector3d ab = b - a;
     const double sag = (to.segment<3>(kVel) - from.segment<3>(kVel)).norm() * std::fabs(dt_s) / 8.0;
-    if (ball_active()) {  // the cone's range ball, as a sphere about the port (chord's closest point)
+    if (ball_active()) {  // the cone's range ball, as a sphere about the port
       const Eigen::Vector3d c = rules_->rules().port_position_m;
-      const double L2 = ab.squaredNorm();
-      const double s = L2 > 0.0 ? std::fmin(1.0, std::fmax(0.0, (c - a).dot(ab) / L2)) : 0.0;
-      const Eigen::Vector3d p = a + s * ab;
+      const Eigen::Vector3d p = closest_on_chord(a, ab, c);
       if (!rules_->in_corridor(p) && (p - c).norm() - rules_->rules().cone.range_m - sag < margin_m()) return false;
     }
     for (int i = 0; i < rules_->num_zones(); ++i) {
       const auto& z = rules_->zone(i);
-      if (z.kind == KeepOutZone::Kind::Sphere) {  // the chord's point closest to the centre
-        const double L2 = ab.squaredNorm();
-        const double s = L2 > 0.0 ? std::fmin(1.0, std::fmax(0.0, (z.center - a).dot(ab) / L2)) : 0.0;
-        const Eigen::Vector3d p = a + s * ab;
+      if (z.kind == KeepOutZone::Kind::Sphere) {
+        const Eigen::Vector3d p = closest_on_chord(a, ab, z.center);
         if (!rules_->in_corridor(p) && z.signed_distance(p) - sag < margin_m()) return false;
         continue;
       }
@@ -90,6 +86,14 @@ class KeepOutHazard {
   }
 
  private:
+  //! The point of the chord a + s ab, s in [0, 1], closest to c (a sphere about c is cleared by
+  //! the chord when that point is).
+  static Eigen::Vector3d closest_on_chord(const Eigen::Vector3d& a, const Eigen::Vector3d& ab,
+                                          const Eigen::Vector3d& c) noexcept {
+    const double L2 = ab.squaredNorm();
+    const double s = L2 > 0.0 ? std::fmin(1.0, std::fmax(0.0, (c - a).dot(ab) / L2)) : 0.0;
+    return a + s * ab;
+  }
   bool active() const noexcept {
     return rules_ != nullptr && rules_->enabled() && (rules_->num_zones() > 0 || ball_active());
   }

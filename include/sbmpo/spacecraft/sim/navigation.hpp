@@ -17,6 +17,15 @@
 //! The bias: b ~ N(0, sigma²) per channel, the same sigmas, drawn at reset(); the total error
 //! is e + b, of variance 2 sigma² over runs when the bias is on.
 //!
+//! Range-scaled errors (optional, range_reference_m > 0): a relative navigation sensor (lidar,
+//! camera) measures the target better the closer it is, its error roughly proportional to the
+//! range. The position and velocity errors (process and bias alike) are then multiplied by
+//!   k(rho) = min(1, max(range_floor, rho / range_reference_m)),   rho = |r_T| (true range to
+//! the target's centre, the frame's origin),
+//! so the sigmas above are those at and beyond the reference range, and the errors shrink
+//! towards the port down to the floor fraction. The attitude and rate errors (the chaser's own
+//! star tracker and gyros) are not scaled. The draws are the same with and without it.
+//!
 //! The estimate is the truth with these errors (flight/navigation.hpp's perturb_state: r, v in
 //! T plus the errors, q turned by the body-axes rotation vector, omega plus the rate error).
 //!
@@ -79,6 +88,16 @@ struct NavigationOptions {
   double position_correlation_s = 0.0, velocity_correlation_s = 0.0, attitude_correlation_s = 0.0,
          angular_velocity_correlation_s = 0.0;
   bool bias = false;
+  //! Range scaling (file comment): the range, m, at and beyond which the position and velocity
+  //! sigmas apply in full; 0: no scaling (the default).
+  double range_reference_m = 0.0;
+  double range_floor = 0.1;  //!< the least scale of the range-scaled errors, in [0, 1]
+
+  //! The scale of the position and velocity errors at true range rho_m (file comment).
+  double range_scale(double rho_m) const noexcept {
+    if (!(range_reference_m > 0.0)) return 1.0;
+    return std::fmin(1.0, std::fmax(range_floor, rho_m / range_reference_m));
+  }
 
   void set_correlation_s(double tau_s) noexcept {
     position_correlation_s = velocity_correlation_s = attitude_correlation_s = angular_velocity_correlation_s = tau_s;
@@ -95,6 +114,9 @@ struct NavigationOptions {
                          angular_velocity_correlation_s};
     for (double v : c)
       if (!(v >= 0.0)) return "closed_loop.dispersions.navigation_correlation_s";
+    if (!(range_reference_m >= 0.0) || !std::isfinite(range_reference_m))
+      return "closed_loop.dispersions.navigation_range_reference_m";
+    if (!(range_floor >= 0.0 && range_floor <= 1.0)) return "closed_loop.dispersions.navigation_range_floor";
     return nullptr;
   }
 };
@@ -143,12 +165,17 @@ class GaussMarkovNavigation {
     return error_;
   }
 
+  //! The truth with the errors at t_s, those of position and velocity scaled by the true range
+  //! (NavigationOptions::range_scale; 1 without range scaling).
   State estimate(const State& truth, double t_s) noexcept {
-    const NavigationError& e = sample(t_s);
+    sample(t_s);
+    const double k = opt_.range_scale(truth.segment<3>(kPos).norm());
+    if (k != 1.0) error_.head<6>() *= k;
+    const NavigationError& e = error_;
     return perturb_state(truth, e.segment<3>(0), e.segment<3>(3), e.segment<3>(6), e.segment<3>(9));
   }
 
-  const NavigationError& error() const noexcept { return error_; }  //!< the last sample's
+  const NavigationError& error() const noexcept { return error_; }  //!< the last sample's (as applied)
   const NavigationError& bias() const noexcept { return bias_; }
   const NavigationOptions& options() const noexcept { return opt_; }
 
