@@ -73,6 +73,8 @@ TEST(ApproachCapture, TightenedRules) {
   const sc::ApproachRules a = vbar();
   const sc::ApproachRules t = sc::tightened(a, 0.2, 0.02);
   EXPECT_NEAR(t.cone.half_angle_rad, 8.0 * kDeg, 1e-12);
+  EXPECT_EQ(t.cone.range_m, a.cone.range_m);
+  EXPECT_NEAR(t.cone.lead_in_m, 0.2 * a.cone.range_m, 1e-12);
   EXPECT_NEAR(t.closing_speed.per_s, 0.008, 1e-15);
   EXPECT_NEAR(t.closing_speed.floor_mps, 0.024, 1e-15);
   EXPECT_NEAR(t.keep_out.radius_m, 24.0, 1e-12);

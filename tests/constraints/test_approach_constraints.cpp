@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "obstacle_fixtures.hpp"
@@ -65,6 +66,37 @@ TEST(ApproachCone, OnInsideOutside) {
   EXPECT_TRUE(c.state_valid(b));
   EXPECT_FALSE(c.edge_valid(a, b, 40.0)) << "the midpoint is 0.5 m beyond the 9 deg point";
   EXPECT_TRUE(c.edge_valid(a, a, 1.0));
+}
+
+// The tightened rules' lead-in (approach.hpp, tightened): the angle rule reaches (1 + f) range_m,
+// the corridor (what exempts from the keep-out and passive-safety rules) still ends at range_m,
+// so a path the tightened rules accept keeps the real rule, f range_m away from its ball.
+TEST(ApproachCone, TightenedLeadIn) {
+  sc::ApproachRules a = rules();
+  a.keep_out.enabled = false;
+  a.passive_safety.enabled = false;
+  const sc::ApproachRules t = sc::tightened(a, 0.2);
+  EXPECT_EQ(t.cone.range_m, 30.0);
+  EXPECT_NEAR(t.cone.lead_in_m, 6.0, 1e-12);
+  EXPECT_NEAR(t.cone.rule_range_m(), 36.0, 1e-12);
+  const sc::ApproachConstraints real = checker(a), tight = checker(t);
+  // 33 m out at 20 deg: outside the real rule's ball, inside the lead-in.
+  EXPECT_TRUE(real.state_valid(make_state(at_angle(33.0, 20.0))));
+  EXPECT_EQ(tight.first_violation(make_state(at_angle(33.0, 20.0))), sc::ApproachRule::Cone);
+  EXPECT_TRUE(tight.state_valid(make_state(at_angle(37.0, 20.0))));
+  // On the axis in the lead-in: allowed, and not in the corridor.
+  EXPECT_TRUE(tight.state_valid(make_state(at_angle(33.0, 0.0))));
+  EXPECT_FALSE(tight.in_corridor(at_angle(33.0, 0.0)));
+  EXPECT_TRUE(tight.in_corridor(at_angle(29.0, 0.0)));
+  EXPECT_LT(tight.cone_margin_rad(at_angle(33.0, 20.0)), 0.0);
+  EXPECT_EQ(real.cone_margin_rad(at_angle(33.0, 20.0)), std::numeric_limits<double>::infinity());
+  // An edge across the lead-in off the axis is refused; the same edge is fine under the real rules.
+  const sc::State from = make_state(at_angle(33.0, 25.0)), to = make_state(at_angle(33.0, 35.0));
+  EXPECT_TRUE(real.edge_valid(from, to, 100.0));
+  EXPECT_FALSE(tight.edge_valid(from, to, 100.0));
+  sc::ApproachRules bad = a;
+  bad.cone.lead_in_m = -1.0;
+  EXPECT_STREQ(bad.validate(), "cone.lead_in_m");
 }
 
 TEST(ApproachClosingSpeed, OnInsideOutsideAndFloor) {

@@ -9,7 +9,8 @@
 //!  - corridor: the positions with rho <= cone.range_m and angle(r - c, a) <= cone.half_angle
 //!    (r = c counts as inside);
 //!  - cone rule: every position with rho <= cone.range_m is in the corridor (so the corridor is
-//!    entered only through its mouth);
+//!    entered only through its mouth); tightened rules also ask angle <= half_angle out to
+//!    range_m + cone.lead_in_m (a planning headroom, below);
 //!  - closing speed s = -v·(r - p)/rho <= max(floor_mps, per_s * rho) everywhere;
 //!  - keep-out zones (keep_out_sphere, keep_out_ellipsoid and the list keep_out): every
 //!    position outside the corridor is outside every zone; a zone's margin is the Euclidean
@@ -99,6 +100,12 @@ struct ApproachRules {
     double half_angle_rad = 0.0;
     double range_m = 0.0;
     double apex_offset_m = 0.0;  //!< the apex lies this far behind the port (along -axis), m
+    //! Planning headroom (tightened(); 0 for the rules as written, not a YAML key): within
+    //! range_m + lead_in_m of the port the chaser must be within the half angle, while the
+    //! corridor (and what it exempts) ends at range_m. A path outside the corridor then keeps
+    //! lead_in_m from the real rule's ball, and the cone is entered along its axis from farther out.
+    double lead_in_m = 0.0;
+    double rule_range_m() const noexcept { return range_m + lead_in_m; }  //!< where the angle rule applies
   } cone;
   struct ClosingSpeed {
     bool enabled = false;
@@ -136,6 +143,7 @@ struct ApproachRules {
       if (!(cone.half_angle_rad > 0.0) || !(cone.half_angle_rad < 0.5 * kPi))
         return "cone.half_angle_deg";
       if (!(cone.range_m > 0.0) || !std::isfinite(cone.range_m)) return "cone.range_m";
+      if (!(cone.lead_in_m >= 0.0) || !std::isfinite(cone.lead_in_m)) return "cone.lead_in_m";
       if (!(cone.apex_offset_m >= 0.0) || !std::isfinite(cone.apex_offset_m)) return "cone.apex_offset_m";
     }
     if (closing_speed.enabled) {
@@ -196,14 +204,17 @@ inline constexpr int kMaxZonesTotal = kMaxKeepOutZones + 1;
 //! The rules tightened by the fraction f in [0, 0.5] (clamped), for the plans a closed loop
 //! flies (they aim inside every limit so that the tracking errors stay within the real rules):
 //! the cone's half angle x (1 - f), the closing-speed gain and floor x (1 - f) (the floor kept
-//! at least `min_floor_mps`, the goal's closing speed, so the goal stays reachable), every
-//! keep-out zone's semi-axes x (1 + f), the plume half angle + f (90 deg - half angle). The port,
-//! the apex, the horizons and the capture envelope are unchanged.
+//! at least `min_floor_mps`, the goal's closing speed, so the goal stays reachable), the cone's
+//! lead-in f range_m (the angle rule out to (1 + f) range_m, the corridor unchanged: a path
+//! outside it keeps f range_m from the real rule's ball), every keep-out zone's semi-axes
+//! x (1 + f), the plume half angle + f (90 deg - half angle). The port, the apex, the corridor's
+//! range, the horizons and the capture envelope are unchanged.
 inline ApproachRules tightened(const ApproachRules& in, double f, double min_floor_mps = 0.0) noexcept {
   ApproachRules a = in;
   if (!(f > 0.0)) return a;
   f = f > 0.5 ? 0.5 : f;
   a.cone.half_angle_rad *= 1.0 - f;
+  a.cone.lead_in_m = in.cone.lead_in_m + f * in.cone.range_m;
   a.closing_speed.per_s *= 1.0 - f;
   a.closing_speed.floor_mps = std::fmax(a.closing_speed.floor_mps * (1.0 - f),
                                         std::fmin(min_floor_mps, a.closing_speed.floor_mps));

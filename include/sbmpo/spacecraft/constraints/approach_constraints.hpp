@@ -156,10 +156,10 @@ class ApproachConstraints {
 
   // ---- margins of single points (exact definitions, no planner margin) ----------------------
 
-  //! Cone rule margin at r, rad (+inf when rho > range_m or no cone).
+  //! Cone rule margin at r, rad (+inf when rho > range_m + lead_in_m or no cone).
   double cone_margin_rad(const Eigen::Vector3d& r) const noexcept {
     if (!rules_.enabled || !rules_.cone.enabled) return kInf;
-    if ((r - rules_.port_position_m).norm() > rules_.cone.range_m) return kInf;
+    if ((r - rules_.port_position_m).norm() > rules_.cone.rule_range_m()) return kInf;
     return rules_.cone.half_angle_rad - corridor_angle(r);
   }
   //! Closing speed margin (limit - speed) at (r, v), m/s (+inf at the port or no rule).
@@ -343,9 +343,9 @@ class ApproachConstraints {
     const Eigen::Vector3d rel = r - rules_.port_position_m;
     const double rho = rel.norm();
     bool corridor = false;
-    if (rules_.cone.enabled && rho <= rules_.cone.range_m) {
+    if (rules_.cone.enabled && rho <= rules_.cone.rule_range_m()) {
       const double ang = corridor_angle(r);
-      corridor = ang <= rules_.cone.half_angle_rad;
+      corridor = rho <= rules_.cone.range_m && ang <= rules_.cone.half_angle_rad;
       f.cone = ang <= rules_.cone.half_angle_rad - options_.cone_margin_rad || (r - apex_).norm() < kTinyRange;
     }
     if (rules_.closing_speed.enabled && rho >= kTinyRange)
@@ -386,7 +386,7 @@ class ApproachConstraints {
     const double rho0 = (p0 - rules_.port_position_m).norm();
     const double rho_min = std::fmax(0.0, rho0 - reach);
     bool near = false;
-    if (rules_.cone.enabled && rho_min <= rules_.cone.range_m) near = true;
+    if (rules_.cone.enabled && rho_min <= rules_.cone.rule_range_m()) near = true;
     if (rules_.plume.enabled && u != nullptr && rho_min <= rules_.plume.range_m) near = true;
     for (int i = 0; i < nzones_ && !near; ++i)
       if (zones_[i].distance_lower_bound(p0) - reach <= options_.distance_margin_m) near = true;

@@ -6,8 +6,8 @@
 //! model (same integrator, options and dynamics, so the planner's replay is identical), in
 //! pieces of `piece_s` seconds with the control held over each:
 //!
-//!  1. outside the corridor, fly toward the hold point H = port + axis * 1.15 range_m (outside
-//!     the cone's range), around the keep-out sphere: when the straight line to the aim point
+//!  1. outside the corridor, fly toward the hold point H = port + axis * 1.15 R, R the range the
+//!     cone's angle rule applies to (range_m + lead_in_m: outside it), around the keep-out sphere: when the straight line to the aim point
 //!     passes within radius + 10 m of the centre, aim instead 25 deg further round a circle (in
 //!     the plane of chaser, centre and aim point, toward the aim point) of radius + 15 m, or
 //!     more to stay 4 m outside the cone's range ball around the port;
@@ -111,7 +111,7 @@ class ApproachConnector {
     const Vec3 p = a.port_position_m, ax = a.port_axis;
     const double range = a.cone.enabled ? a.cone.range_m : 30.0;
     const double tan_half = a.cone.enabled ? std::tan(a.cone.half_angle_rad) : 0.2;
-    const Vec3 hold = p + ax * (1.15 * range);
+    const Vec3 hold = p + ax * (1.15 * (a.cone.enabled ? a.cone.rule_range_m() : range));
     const Vec3 stage = p + ax * (0.95 * range);
     const double plume_r = a.plume.enabled ? a.plume.range_m : 0.0;
     const double v_contact = std::fmax(goal_.velocity_mps.dot(-ax), 0.0);
@@ -252,7 +252,7 @@ class ApproachConnector {
     if (a.cone.enabled && avoid_ball && !blocked) {  // nor through the cone's range ball around the port
       const Vec3 pp = a.port_position_m;
       const double tp = std::fmin(1.0, std::fmax(0.0, (pp - r).dot(d) / L2));
-      blocked = (r + tp * d - pp).norm() < a.cone.range_m + 2.0;
+      blocked = (r + tp * d - pp).norm() < a.cone.rule_range_m() + 2.0;
     }
     if (!blocked) return target;
     // Blocked: aim 25 deg further round a circle about the centre (at least the current
@@ -264,7 +264,7 @@ class ApproachConnector {
     // Outside the sphere and outside the cone's range ball around the port (its far side is
     // |p - c| + range_m from the centre), where the cone rule would apply.
     double rad = std::fmax(R + 15.0, (r - c).norm());
-    if (a.cone.enabled) rad = std::fmax(rad, (a.port_position_m - c).norm() + a.cone.range_m + 4.0);
+    if (a.cone.enabled) rad = std::fmax(rad, (a.port_position_m - c).norm() + a.cone.rule_range_m() + 4.0);
     const double phi = 25.0 * 3.14159265358979323846 / 180.0;
     return c + rad * (std::cos(phi) * u1 + std::sin(phi) * u2);
   }
