@@ -67,5 +67,6 @@ void expect_docks(const std::string& stem, int runs, double nominal_s) {
 
 TEST(DockingCampaign, VbarRunsDock) { expect_docks("approach-vbar-hcw-200m-closed-loop", 4, 2295.0); }
 TEST(DockingCampaign, RbarRunsDock) { expect_docks("approach-rbar-hcw-150m-closed-loop", 4, 1539.0); }
+TEST(DockingCampaign, FlyaroundRunsDock) { expect_docks("approach-flyaround-hcw-closed-loop", 4, 2648.5); }
 
 }  // namespace
