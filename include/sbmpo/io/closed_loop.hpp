@@ -121,6 +121,9 @@ struct ClosedLoopSettings {
       if (!(it.v >= 0.0) || !(it.v <= it.max)) return it.key;
     if (!(d.navigation_correlation_s >= 0.0) || !(d.navigation_correlation_s <= 1e7))
       return "dispersions.navigation_correlation_s";
+    if (!(d.navigation_range_reference_m >= 0.0) || !(d.navigation_range_reference_m <= 1e9))
+      return "dispersions.navigation_range_reference_m";
+    if (!(d.navigation_range_floor >= 0.0) || !(d.navigation_range_floor <= 1.0)) return "dispersions.navigation_range_floor";
     if (truth.model != "planner" && truth.model != "two_body") return "truth.model";
     if (!(truth.eccentricity >= 0.0) || !(truth.eccentricity < 1.0)) return "truth.eccentricity";
     if (!(truth.inclination_deg >= 0.0) || !(truth.inclination_deg <= 180.0)) return "truth.inclination_deg";
@@ -144,6 +147,7 @@ struct ClosedLoopSettings {
     if (key == "abort_horizon_s") return 1e5;
     if (key == "certify_clearance_fraction") return 1.0;
     if (key == "dispersions.navigation_correlation_s") return 1e7;
+    if (key == "dispersions.navigation_range_reference_m") return 1e9;
     if (key == "truth.inclination_deg") return 180.0;
     if (key == "truth.tolerance") return 1e-4;
     if (key == "thrusters.min_impulse_Ns") return 1e3;

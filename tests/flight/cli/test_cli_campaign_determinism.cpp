@@ -36,10 +36,6 @@ std::string scenario_text() {
 }
 const char* const kName = "paper-cluttered-hcw-closed-loop";
 
-//! A scratch directory under /tmp, removed at the end of the test.
-struct Scratch : clitest::ScratchDir {
-  Scratch() : clitest::ScratchDir("sbmpo-determinism") {}
-};
 
 using clitest::split_csv;
 
@@ -81,7 +77,7 @@ std::map<std::string, std::string> run_files(const fs::path& dir) {
 }  // namespace
 
 TEST(CliCampaignDeterminism, JobsAndShardsGiveTheSameCampaign) {
-  Scratch s;
+  const clitest::ScratchDir s("sbmpo-determinism");
   const std::string text = scenario_text();
   ASSERT_FALSE(text.empty()) << "the shipped example has runs: 100 and a replan_budget_expansions line";
   spit((s.dir() / "det.yaml").string(), text);

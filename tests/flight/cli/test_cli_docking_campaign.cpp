@@ -21,16 +21,12 @@ using clitest::spit;
 
 namespace {
 
-//! A scratch directory under /tmp, removed at the end of the test.
-struct Scratch : clitest::ScratchDir {
-  Scratch() : clitest::ScratchDir("sbmpo-docking") {}
-};
 
 using clitest::split_csv;
 
 void expect_docks(const std::string& stem, int runs, double nominal_s) {
   SCOPED_TRACE(stem);
-  Scratch s;
+  const clitest::ScratchDir s("sbmpo-docking");
   std::string y = slurp(std::string(SBMPO_EXAMPLES_DIR) + "/../closed_loop/" + stem + ".yaml");
   const auto at = y.find("  runs: 100");
   ASSERT_NE(at, std::string::npos);

@@ -23,10 +23,6 @@ using clitest::spit;
 
 namespace {
 
-//! A scratch directory under /tmp, removed at the end of the test.
-struct Scratch : clitest::ScratchDir {
-  Scratch() : clitest::ScratchDir("sbmpo-truthwire") {}
-};
 
 const char* const kTwoBodyName = "paper-cluttered-hcw-closed-loop-two-body";
 
@@ -58,7 +54,7 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
 }
 
 //! Run 0 of the campaign `yaml` (written as NAME.yaml in `d`) into d/OUT; the exit code.
-int run0(const Scratch& d, const std::string& yaml, const std::string& out) {
+int run0(const clitest::ScratchDir& d, const std::string& yaml, const std::string& out) {
   const std::string f = out + ".yaml";
   spit(d.file(f), yaml);
   const auto r = run_plan_exe({f, "--closed-loop", "--out", out, "--run", "0", "--quiet"}, d.path);
@@ -69,7 +65,7 @@ int run0(const Scratch& d, const std::string& yaml, const std::string& out) {
 }  // namespace
 
 TEST(CliTruth, TwoBodyDiffersAndThePlannerTwinIsTodaysCampaign) {
-  Scratch d;
+  const clitest::ScratchDir d("sbmpo-truthwire");
   const std::string tb = two_body_yaml();
   ASSERT_NE(tb.find("model: two_body"), std::string::npos);
   // The twin: the planner truth, the throttle and white navigation without bias, spelled out.
@@ -122,7 +118,7 @@ TEST(CliTruth, TwoBodyDiffersAndThePlannerTwinIsTodaysCampaign) {
 // Without hardware dispersions, on-off thrusters fire full thrust or nothing: every applied
 // thrust component of the run file is 0 or +-max_thrust_N (1 N, the default).
 TEST(CliTruth, OnOffThrustersFireFullThrustOrNothing) {
-  Scratch d;
+  const clitest::ScratchDir d("sbmpo-truthwire");
   std::string y = with_line(two_body_yaml(), "thrust_scale:", "    thrust_scale: 0");
   y = with_line(y, "thrust_misalignment_deg:", "    thrust_misalignment_deg: 0");
   ASSERT_FALSE(y.empty());
@@ -140,7 +136,7 @@ TEST(CliTruth, OnOffThrustersFireFullThrustOrNothing) {
 }
 
 TEST(CliTruth, BadTruthKeysAreOneLineErrorsNamingTheKey) {
-  Scratch d;
+  const clitest::ScratchDir d("sbmpo-truthwire");
   const std::string tb = two_body_yaml();
   struct Case {
     std::string yaml, key;

@@ -8,8 +8,8 @@
 //!
 //! `hazards_of(checker)` gives the hazard checker of a problem's whole checker:
 //!  - sbmpo::AllOf<ObstacleField, ApproachConstraints> (the CLI's environment): the obstacles
-//!    with their planning margin (clearance_m) and the keep-out zones and the cone's range ball outside the corridor
-//!    with the approach's distance margin (ApproachCheckOptions::distance_margin_m);
+//!    with their planning margin (clearance_m), the keep-out zones and the cone's range ball outside
+//!    the corridor with the approach's distance margin (ApproachCheckOptions::distance_margin_m);
 //!  - any other checker: that checker itself (all of its rules are hazards).
 //! The result refers to the checker (pointers): keep the checker alive and in place.
 //!
@@ -33,9 +33,9 @@
 namespace sbmpo::spacecraft {
 
 //! The keep-out zones of a set of approach rules, and the cone's range ball, as a hazard: signed
-//! distance >= the distance margin outside the corridor (approach.hpp), at states and along edges. An edge is
-//! checked on its chord with the sag allowance |v_b - v_a| dt / 8 (the largest distance of a
-//! constant-acceleration arc from its chord); no zone, or rules off: everything is clear.
+//! distance >= the distance margin outside the corridor (approach.hpp), at states and along
+//! edges. An edge is checked on its chord with the sag allowance |v_b - v_a| dt / 8 (the largest
+//! distance of a constant-acceleration arc from its chord); no zone, or rules off: all is clear.
 class KeepOutHazard {
  public:
   KeepOutHazard() = default;

@@ -6,11 +6,11 @@
 //! model (same integrator, options and dynamics, so the planner's replay is identical), in
 //! pieces of `piece_s` seconds with the control held over each:
 //!
-//!  1. outside the corridor, fly toward the hold point H = port + axis * 1.15 R, R the range the
-//!     cone's angle rule applies to (range_m + lead_in_m: outside it), around the keep-out sphere: when the straight line to the aim point
-//!     passes within radius + 10 m of the centre, aim instead 25 deg further round a circle (in
-//!     the plane of chaser, centre and aim point, toward the aim point) of radius + 15 m, or
-//!     more to stay 4 m outside the cone's range ball around the port;
+//!  1. outside the corridor, fly toward the hold point H = port + axis * 1.15 R, R = range_m +
+//!     lead_in_m (the cone rule's reach), around the keep-out sphere: when the straight line to
+//!     the aim point passes within radius + 10 m of the centre, aim instead 25 deg further round a
+//!     circle (in the plane of chaser, centre and aim point, toward the aim point) of radius + 15 m,
+//!     or more to stay 4 m outside the cone's range ball around the port;
 //!  2. from near the hold point, fly to the staging point S = port + axis * 0.95 range_m
 //!     (inside the corridor), the axis line ahead;
 //!  3. inside the corridor, descend along the axis: lateral errors damped, the axial speed
